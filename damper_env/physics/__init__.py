@@ -1,0 +1,50 @@
+"""Physics core: two Timoshenko-beam blades coupled by a cottage-roof friction damper.
+
+Pure functions over frozen parameter dataclasses and float64 state arrays; see
+``model`` for the equations and the step scheme and ``params`` for every value.
+"""
+
+from .beam import cantilever_frequencies, cantilever_matrices, element_matrices
+from .core import (
+    HIST_FIELDS,
+    DivergenceError,
+    advance,
+    contact_forces,
+    energy_ledger,
+    excitation_array,
+    initial_state,
+    tip_displacement,
+)
+from .model import DamperModel, PairFrequencies, build_model, pair_frequencies
+from .params import (
+    ActuatorParams,
+    BeamParams,
+    DamperParams,
+    ExcitationParams,
+    ScenarioParams,
+    default_scenario,
+)
+
+__all__ = [
+    "ActuatorParams",
+    "BeamParams",
+    "DamperModel",
+    "DamperParams",
+    "DivergenceError",
+    "ExcitationParams",
+    "HIST_FIELDS",
+    "PairFrequencies",
+    "ScenarioParams",
+    "advance",
+    "build_model",
+    "cantilever_frequencies",
+    "cantilever_matrices",
+    "contact_forces",
+    "default_scenario",
+    "element_matrices",
+    "energy_ledger",
+    "excitation_array",
+    "initial_state",
+    "pair_frequencies",
+    "tip_displacement",
+]

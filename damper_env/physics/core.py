@@ -1,0 +1,426 @@
+"""Fixed-step core: batched substeps of the exact-discretised model (numba).
+
+Pure functions over a ``DamperModel`` and float64 state arrays of shape
+``(n_envs, layout.size)``. No RNG, env or rendering. The one hot loop, ``_advance``,
+is compiled with numba; everything else is vectorised numpy.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from .model import DamperModel
+
+__all__ = [
+    "initial_state",
+    "advance",
+    "contact_forces",
+    "energy_ledger",
+    "tip_displacement",
+    "excitation_array",
+    "DivergenceError",
+]
+
+OPEN, STICK, SLIP_POS, SLIP_NEG = 0, 1, 2, 3
+MAX_ITER = 8
+
+
+class DivergenceError(RuntimeError):
+    """The simulated state became non-finite or left the physical range."""
+
+
+@numba.njit(cache=True)
+def _face_forces(kn, kt, cn, ct, mu, st, p, sf, pd, sd, z):
+    """(N, T) of one face in status ``st`` (N)."""
+    if st == OPEN:
+        return 0.0, 0.0
+    nf = kn * p + cn * pd
+    if st == STICK:
+        return nf, kt * (sf - z) + ct * sd
+    sg = 1.0 if st == SLIP_POS else -1.0
+    return nf, sg * mu * nf
+
+
+@numba.njit(cache=True)
+def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, n_sub, states, pcmd, exc, msq, hist):
+    """Advance every state ``n_sub`` substeps of ``h``. See ``advance``."""
+    n_env = states.shape[0]
+    n_lev = phi.shape[0] - 1
+    units = 1 << n_lev
+    nx = 2 * n + 1
+    nz = phi.shape[3]
+    iz = nx
+    it = nx + 2
+    iwe = nx + 3
+    idm = nx + 4
+    idf = nx + 5
+    ist = nx + 7
+    ius = nx + 9
+    zeta = np.zeros(nz)
+    xnew = np.zeros(nx)
+    g = np.zeros(4)
+    gv = np.zeros(4)
+    gn = np.zeros(4)
+    zp = np.zeros(2)
+    z1 = np.zeros(2)
+    rr = np.zeros(7)
+    status = np.zeros(2, dtype=np.int64)
+    start = np.zeros(2, dtype=np.int64)
+    new = np.zeros(2, dtype=np.int64)
+    record = hist.shape[2] > 0
+    for e in range(n_env):
+        st = states[e]
+        om = exc[e, 0]
+        amp = exc[e, 1]
+        phl = exc[e, 2]
+        phr = exc[e, 3]
+        pc = pcmd[e]
+        for f in range(2):
+            status[f] = int(st[ist + f])
+            zp[f] = st[iz + f]
+        for r in range(4):
+            s = 0.0
+            for j in range(n):
+                s += G[r, j] * st[j]
+            gn[r] = s
+        acc0 = 0.0
+        acc1 = 0.0
+        for k in range(n_sub):
+            done = 0
+            while done < units:
+                lv = 0
+                while done % (units >> lv) != 0:
+                    lv += 1
+                while True:
+                    hl = h / (1 << lv)
+                    t0 = st[it]
+                    fl0 = amp * math.cos(om * t0 + phl)
+                    fr0 = amp * math.cos(om * t0 + phr)
+                    rl = (amp * math.cos(om * (t0 + hl) + phl) - fl0) / hl
+                    rrt = (amp * math.cos(om * (t0 + hl) + phr) - fr0) / hl
+                    for j in range(nx):
+                        zeta[j] = st[j]
+                    zeta[nx] = pc
+                    zeta[nx + 1] = 1.0
+                    zeta[nx + 2] = zp[0]
+                    zeta[nx + 3] = zp[1]
+                    zeta[nx + 4] = fl0
+                    zeta[nx + 5] = fr0
+                    zeta[nx + 6] = rl
+                    zeta[nx + 7] = rrt
+                    start[0] = status[0]
+                    start[1] = status[1]
+                    settled = False
+                    mode = 0
+                    for itn in range(MAX_ITER):
+                        mode = 4 * status[0] + status[1]
+                        pm = phi[lv, mode]
+                        for i in range(nx):
+                            s = 0.0
+                            for j in range(nz):
+                                s += pm[i, j] * zeta[j]
+                            xnew[i] = s
+                        for r in range(4):
+                            s = 0.0
+                            sv = 0.0
+                            for j in range(n):
+                                s += G[r, j] * xnew[j]
+                                sv += G[r, j] * xnew[n + j]
+                            g[r] = s
+                            gv[r] = sv
+                        for f in range(2):
+                            kn = kc[2 * f]
+                            kt = kc[2 * f + 1]
+                            p = g[2 * f]
+                            sf = g[2 * f + 1]
+                            sfo = status[f]
+                            if p < 0.0:
+                                nw = OPEN
+                            elif sfo == OPEN:
+                                nw = STICK
+                            else:
+                                nf = kn * p + cc[2 * f] * gv[2 * f]
+                                if sfo == STICK:
+                                    ttr = kt * (sf - zp[f]) + cc[2 * f + 1] * gv[2 * f + 1]
+                                    if abs(ttr) <= mu * nf:
+                                        nw = STICK
+                                    elif ttr > 0.0:
+                                        nw = SLIP_POS
+                                    else:
+                                        nw = SLIP_NEG
+                                else:
+                                    sg = 1.0 if sfo == SLIP_POS else -1.0
+                                    zend = sf - sg * mu * nf / kt
+                                    nw = sfo if sg * (zend - zp[f]) >= 0.0 else STICK
+                            new[f] = nw
+                        if new[0] == status[0] and new[1] == status[1]:
+                            settled = True
+                            break
+                        if itn == MAX_ITER - 1:
+                            break
+                        if itn == MAX_ITER - 2:
+                            # a face cycling between stick and slip within the
+                            # piece: take it as stuck for this piece
+                            for f in range(2):
+                                if new[f] != status[f] and new[f] != OPEN and status[f] != OPEN:
+                                    new[f] = STICK
+                        status[0] = new[0]
+                        status[1] = new[1]
+                    changed = status[0] != start[0] or status[1] != start[1]
+                    if (changed or not settled) and lv < n_lev:
+                        status[0] = start[0]
+                        status[1] = start[1]
+                        lv += 1
+                        continue
+                    break
+                if not settled:
+                    st[ius] += 1.0
+                for f in range(2):
+                    sfo = status[f]
+                    sf = g[2 * f + 1]
+                    if sfo == OPEN:
+                        z1[f] = sf
+                    elif sfo == STICK:
+                        z1[f] = zp[f]
+                    else:
+                        sg = 1.0 if sfo == SLIP_POS else -1.0
+                        nf = kc[2 * f] * g[2 * f] + cc[2 * f] * gv[2 * f]
+                        z1[f] = sf - sg * mu * nf / kc[2 * f + 1]
+                # exact work and viscous dissipation of this piece
+                rm = rows[lv, mode]
+                for q in range(7):
+                    s = 0.0
+                    for j in range(nz):
+                        s += rm[q, j] * zeta[j]
+                    rr[q] = s
+                p0 = st[2 * n]
+                w_ext = fl0 * rr[0] + fr0 * rr[1] + rl * rr[2] + rrt * rr[3]
+                w_ext += pc * rr[4] + (p0 - pc) * rr[5] + rr[6]
+                qm = quads[lv, mode]
+                dm = 0.0
+                for i in range(nz):
+                    zi = zeta[i]
+                    if zi != 0.0:
+                        s = 0.5 * qm[i, i] * zi
+                        for j in range(i + 1, nz):
+                            s += qm[i, j] * zeta[j]
+                        dm += 2.0 * zi * s
+                st[iwe] += w_ext
+                st[idm] += dm
+                for f in range(2):
+                    kt = kc[2 * f + 1]
+                    t_old = kt * (gn[2 * f + 1] - zp[f])
+                    t_new = kt * (g[2 * f + 1] - z1[f])
+                    st[idf + f] += 0.5 * (t_old + t_new) * (z1[f] - zp[f])
+                for i in range(nx):
+                    st[i] = xnew[i]
+                st[it] = t0 + hl
+                for j in range(4):
+                    gn[j] = g[j]
+                for f in range(2):
+                    zp[f] = z1[f]
+                    st[iz + f] = z1[f]
+                done += units >> lv
+            tl = st[itl]
+            tr = st[itr]
+            acc0 += tl * tl
+            acc1 += tr * tr
+            if record:
+                hist[e, k, 0] = tl
+                hist[e, k, 1] = tr
+                for f in range(2):
+                    nf, tf = _face_forces(
+                        kc[2 * f], kc[2 * f + 1], cc[2 * f], cc[2 * f + 1], mu, status[f],
+                        g[2 * f], g[2 * f + 1], gv[2 * f], gv[2 * f + 1], zp[f],
+                    )
+                    hist[e, k, 2 + 2 * f] = nf
+                    hist[e, k, 3 + 2 * f] = tf
+                hist[e, k, 6] = g[1] - zp[0]
+                hist[e, k, 7] = g[3] - zp[1]
+                hist[e, k, 8] = st[2 * n]
+                hist[e, k, 9] = g[1]
+                hist[e, k, 10] = g[3]
+        for f in range(2):
+            st[ist + f] = float(status[f])
+        msq[e, 0] = acc0 / n_sub
+        msq[e, 1] = acc1 / n_sub
+
+
+#: fields of the per-substep history returned by ``advance(..., history=True)``
+HIST_FIELDS = (
+    "tip_left",  # m
+    "tip_right",  # m
+    "normal_left",  # N
+    "friction_left",  # N
+    "normal_right",  # N
+    "friction_right",  # N
+    "elastic_left",  # s - z, m (tangential spring stretch)
+    "elastic_right",  # m
+    "actuator_load",  # N
+    "tangential_gap_left",  # s, m (relative tangential displacement of the face)
+    "tangential_gap_right",  # m
+)
+
+
+def excitation_array(frequency, amplitude, phase_left, interblade_phase, n_env: int) -> np.ndarray:
+    """Pack per-env excitation (omega rad/s, N/m, left phase rad, right phase rad), (n_env, 4)."""
+    exc = np.empty((n_env, 4))
+    exc[:, 0] = 2.0 * np.pi * np.broadcast_to(np.asarray(frequency, float), (n_env,))
+    exc[:, 1] = np.broadcast_to(np.asarray(amplitude, float), (n_env,))
+    ph = np.broadcast_to(np.asarray(phase_left, float), (n_env,))
+    exc[:, 2] = ph
+    exc[:, 3] = ph - np.broadcast_to(np.asarray(interblade_phase, float), (n_env,))
+    return exc
+
+
+def initial_state(model: DamperModel, actuator_load=0.0, n_env: int = 1) -> np.ndarray:
+    """Static rest state(s), shape (n_env, layout.size).
+
+    The blades are at rest; the damper sits in the static equilibrium under the
+    centrifugal load, gravity and ``actuator_load`` (N, radial, already achieved), with
+    relaxed tangential springs (sliders at the tangential gaps): the state reached when
+    the load is applied slowly with some dither, and the frictionless wedge equilibrium.
+    """
+    lay = model.layout
+    n = model.n_dof
+    G = model.gap_matrix
+    kc = model.contact_stiffness
+    pa = np.broadcast_to(np.asarray(actuator_load, float), (n_env,))
+    kn_only = kc.copy()
+    kn_only[1::2] = 0.0
+    Ks = model.stiffness + G.T @ (kn_only[:, None] * G)
+    rhs = model.const_force[None, :] + np.outer(pa, np.eye(n)[model.radial_dof])
+    q = np.linalg.solve(Ks, rhs.T).T
+    states = np.zeros((n_env, lay.size))
+    states[:, :n] = q
+    states[:, 2 * n] = pa
+    g = q @ G.T
+    if np.any(g[:, 0::2] < 0.0):
+        raise ValueError(
+            "radial load must keep both faces closed at rest; total radial load "
+            f"{model.centrifugal_load + pa} N gives an open face"
+        )
+    states[:, lay.z] = g[:, 1]
+    states[:, lay.z + 1] = g[:, 3]
+    states[:, lay.status] = 1.0
+    states[:, lay.status + 1] = 1.0
+    states[:, lay.stored_ref] = _stored_energy(model, states)
+    return states
+
+
+def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int, history: bool = False):
+    """Advance states in place by ``n_sub`` substeps of ``model.substep`` s.
+
+    Args:
+        states: (n_env, layout.size) float64, modified in place.
+        actuator_command: (n_env,) commanded actuator load, N (radial, outward positive),
+            held over the call; the achieved load follows it with the actuator lag.
+        excitation: (n_env, 4) from ``excitation_array``.
+        n_sub: number of substeps.
+        history: also return the per-substep history (n_env, n_sub, 9), fields
+            ``HIST_FIELDS`` (m, N, N, m, N).
+
+    Returns:
+        (mean_sq_tip (n_env, 2) m^2 over the substeps, history or None).
+    Raises:
+        DivergenceError if a state becomes non-finite or a tip exceeds the blade length.
+    """
+    if states.dtype != np.float64 or not states.flags.c_contiguous:
+        raise TypeError("states must be a C-contiguous float64 array")
+    n_env = states.shape[0]
+    pc = np.ascontiguousarray(np.broadcast_to(np.asarray(actuator_command, float), (n_env,)))
+    exc = np.ascontiguousarray(excitation, dtype=float)
+    msq = np.empty((n_env, 2))
+    hist = np.empty((n_env, n_sub, len(HIST_FIELDS))) if history else np.empty((n_env, 0, 0))
+    sc = model.scenario
+    _advance(
+        model.phi,
+        model.gap_matrix,
+        model.work_rows,
+        model.dissipation_forms,
+        model.contact_stiffness,
+        model.contact_damping,
+        sc.damper.friction_coefficient,
+        model.substep,
+        model.n_dof,
+        model.tip_dofs[0],
+        model.tip_dofs[1],
+        int(n_sub),
+        states,
+        pc,
+        exc,
+        msq,
+        hist,
+    )
+    if not np.all(np.isfinite(msq)) or np.any(msq > sc.beam.length**2):
+        bad = np.flatnonzero(~np.isfinite(msq).all(1) | (msq > sc.beam.length**2).any(1))
+        raise DivergenceError(
+            f"simulation diverged in env(s) {bad.tolist()}: tip displacement is non-finite "
+            f"or exceeds the blade length (substep={model.substep} s)"
+        )
+    return msq, (hist if history else None)
+
+
+def tip_displacement(model: DamperModel, states) -> np.ndarray:
+    """Tip displacement of (left, right) blade, m, shape (n_env, 2)."""
+    return states[:, list(model.tip_dofs)]
+
+
+def contact_forces(model: DamperModel, states):
+    """(normal (n_env, 2), friction (n_env, 2), gaps (n_env, 4)) in N, N, m.
+
+    Forces follow each face's current status (open, stick or slip), including the
+    contact dashpots; gaps are (p_L, s_L, p_R, s_R).
+    """
+    lay = model.layout
+    n = model.n_dof
+    G = model.gap_matrix
+    g = states[:, :n] @ G.T
+    gv = states[:, n : 2 * n] @ G.T
+    kc = model.contact_stiffness
+    cc = model.contact_damping
+    mu = model.scenario.damper.friction_coefficient
+    status = states[:, lay.status : lay.status + 2]
+    z = states[:, lay.z : lay.z + 2]
+    closed = status != OPEN
+    normal = np.where(closed, kc[0::2] * g[:, 0::2] + cc[0::2] * gv[:, 0::2], 0.0)
+    stick = kc[1::2] * (g[:, 1::2] - z) + cc[1::2] * gv[:, 1::2]
+    sign = np.where(status == SLIP_POS, 1.0, -1.0)
+    friction = np.where(status == STICK, stick, np.where(closed, sign * mu * normal, 0.0))
+    return normal, friction, g
+
+
+def energy_ledger(model: DamperModel, states) -> dict:
+    """Cumulative energy since reset, J: input, friction (n_env, 2), material, stored.
+
+    ``stored`` is kinetic + blade strain + contact spring energy; ``input`` is the work
+    of the excitation and of all radial loads (centrifugal, gravity, actuator) since
+    reset, and ``stored`` is measured from its value at reset (so ``input`` equals
+    ``material + friction.sum() + stored``).
+    """
+    lay = model.layout
+    w_ext = states[:, lay.w_ext].copy()
+    material = states[:, lay.d_mat].copy()
+    friction = states[:, lay.d_fric : lay.d_fric + 2].copy()
+    stored = _stored_energy(model, states) - states[:, lay.stored_ref]
+    return {"input": w_ext, "friction": friction, "material": material, "stored": stored}
+
+
+def _stored_energy(model: DamperModel, states) -> np.ndarray:
+    """Kinetic + blade strain + contact spring energy, J, shape (n_env,)."""
+    n = model.n_dof
+    lay = model.layout
+    kc = model.contact_stiffness
+    g = states[:, :n] @ model.gap_matrix.T
+    closed = states[:, lay.status : lay.status + 2] != OPEN
+    normal = np.where(closed, kc[0::2] * g[:, 0::2], 0.0)
+    fr = kc[1::2] * (g[:, 1::2] - states[:, lay.z : lay.z + 2])
+    q = states[:, :n]
+    v = states[:, n : 2 * n]
+    kin = 0.5 * np.einsum("ei,ij,ej->e", v, model.mass, v)
+    strain = 0.5 * np.einsum("ei,ij,ej->e", q, model.stiffness, q)
+    contact = 0.5 * (normal**2 / kc[0::2]).sum(1) + 0.5 * (fr**2 / kc[1::2]).sum(1)
+    return kin + strain + contact
