@@ -45,7 +45,7 @@ def _face_forces(kn, kt, cn, ct, mu, st, p, sf, pd, sd, z):
 
 
 @numba.njit(cache=True)
-def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, n_sub, states, pcmd, exc, msq, hist):
+def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, states, pcmd, exc, msq, hist):
     """Advance every state ``n_sub`` substeps of ``h``. See ``advance``."""
     n_env = states.shape[0]
     n_lev = phi.shape[0] - 1
@@ -224,8 +224,8 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, n_sub, states, pcm
                     zp[f] = z1[f]
                     st[iz + f] = z1[f]
                 done += units >> lv
-            tl = st[itl]
-            tr = st[itr]
+            tl = st[itl] - tref[0] - tref[2] * st[2 * n]
+            tr = st[itr] - tref[1] - tref[3] * st[2 * n]
             acc0 += tl * tl
             acc1 += tr * tr
             if record:
@@ -311,7 +311,8 @@ def initial_state(model: DamperModel, actuator_load=0.0, n_env: int = 1) -> np.n
     return states
 
 
-def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int, history: bool = False):
+def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int, history: bool = False,
+            tip_ref=None):
     """Advance states in place by ``n_sub`` substeps of ``model.substep`` s.
 
     Args:
@@ -320,8 +321,9 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
             held over the call; the achieved load follows it with the actuator lag.
         excitation: (n_env, 4) from ``excitation_array``.
         n_sub: number of substeps.
-        history: also return the per-substep history (n_env, n_sub, 9), fields
-            ``HIST_FIELDS`` (m, N, N, m, N).
+        history: also return the per-substep history (n_env, n_sub, len(HIST_FIELDS)).
+        tip_ref: (tip0_L, tip0_R, dtip_L/dP, dtip_R/dP): tips are measured as
+            tip - tip0 - dtip/dP * P_actuator (m, m/N); default zeros (absolute tips).
 
     Returns:
         (mean_sq_tip (n_env, 2) m^2 over the substeps, history or None).
@@ -348,6 +350,7 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
         model.n_dof,
         model.tip_dofs[0],
         model.tip_dofs[1],
+        _ZERO4 if tip_ref is None else np.ascontiguousarray(tip_ref, dtype=float),
         int(n_sub),
         states,
         pc,
@@ -355,13 +358,184 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
         msq,
         hist,
     )
-    if not np.all(np.isfinite(msq)) or np.any(msq > sc.beam.length**2):
+    if not msq.max() < sc.beam.length**2:  # also catches NaN
         bad = np.flatnonzero(~np.isfinite(msq).all(1) | (msq > sc.beam.length**2).any(1))
         raise DivergenceError(
             f"simulation diverged in env(s) {bad.tolist()}: tip displacement is non-finite "
             f"or exceeds the blade length (substep={model.substep} s)"
         )
     return msq, (hist if history else None)
+
+
+_ZERO4 = np.zeros(4)
+
+
+def advance_lean(model: DamperModel, states, command, exc, n_sub: int, msq, tip_ref):
+    """``advance`` without argument conversion, for the env's hot path.
+
+    ``command`` (n_env,) float64 and ``exc`` (n_env, 4) float64 must be contiguous; the
+    mean square tips are written into ``msq`` (n_env, 2). Raises ``DivergenceError``.
+    """
+    sc = model.scenario
+    _advance(
+        model.phi, model.gap_matrix, model.work_rows, model.dissipation_forms,
+        model.contact_stiffness, model.contact_damping, sc.damper.friction_coefficient,
+        model.substep, model.n_dof, model.tip_dofs[0], model.tip_dofs[1], tip_ref, n_sub,
+        states, command, exc, msq, _NO_HIST,
+    )
+    if not msq.max() < sc.beam.length**2:  # also catches NaN
+        raise DivergenceError(
+            f"simulation diverged: tip displacement is non-finite or exceeds the blade length "
+            f"(substep={model.substep} s)"
+        )
+
+
+_NO_HIST = np.empty((0, 0, 0))
+
+#: fields of ``measure``'s output rows
+MEAS_FIELDS = (
+    "relative_displacement",  # w_L - w_R at the platforms about the static value, m
+    "relative_velocity",  # m/s
+    "tip_dynamic_left",  # m, about the static position under the current load
+    "tip_dynamic_right",  # m
+    "radial_load",  # total radial load on the damper, N
+    "phase_sin",
+    "phase_cos",
+    "normal_left",  # N
+    "normal_right",  # N
+    "friction_left",  # N
+    "friction_right",  # N
+    "status_left",  # 0 open, 1 stick, 2 slip+, 3 slip-
+    "status_right",
+    "energy_input",  # J since reset
+    "energy_friction_left",  # J
+    "energy_friction_right",  # J
+    "energy_material",  # J
+    "energy_stored",  # J, change since reset
+    "time",  # s
+    "tip_left",  # m, absolute
+    "tip_right",  # m
+)
+
+
+@numba.njit(cache=True)
+def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc, out, oidx, oscale, ooff, obs):
+    nx = 2 * n + 1
+    iz = nx
+    it = nx + 2
+    ist = nx + 7
+    for e in range(states.shape[0]):
+        st = states[e]
+        p = st[2 * n]
+        out[e, 0] = st[wl] - st[wr] - statics[4] - statics[5] * p
+        out[e, 1] = st[n + wl] - st[n + wr]
+        out[e, 2] = st[itl] - statics[0] - statics[2] * p
+        out[e, 3] = st[itr] - statics[1] - statics[3] * p
+        out[e, 4] = f_c + p
+        ph = exc[e, 0] * st[it] + exc[e, 2]
+        out[e, 5] = math.sin(ph)
+        out[e, 6] = math.cos(ph)
+        estore = 0.0
+        for f in range(2):
+            gp = 0.0
+            gs = 0.0
+            vp = 0.0
+            vs = 0.0
+            for j in range(n):
+                gp += G[2 * f, j] * st[j]
+                gs += G[2 * f + 1, j] * st[j]
+                vp += G[2 * f, j] * st[n + j]
+                vs += G[2 * f + 1, j] * st[n + j]
+            stt = int(st[ist + f])
+            nf, tf = _face_forces(kc[2 * f], kc[2 * f + 1], cc[2 * f], cc[2 * f + 1], mu, stt, gp, gs, vp, vs, st[iz + f])
+            out[e, 7 + f] = nf
+            out[e, 9 + f] = tf
+            out[e, 11 + f] = stt
+            if stt != OPEN:
+                estore += 0.5 * kc[2 * f] * gp * gp
+            el = gs - st[iz + f]
+            estore += 0.5 * kc[2 * f + 1] * el * el
+        for i in range(n):
+            qi = st[i]
+            vi = st[n + i]
+            sq = 0.0
+            sv = 0.0
+            for j in range(n):
+                sq += K[i, j] * st[j]
+                sv += M[i, j] * st[n + j]
+            estore += 0.5 * (qi * sq + vi * sv)
+        out[e, 13] = st[nx + 3]
+        out[e, 14] = st[nx + 5]
+        out[e, 15] = st[nx + 6]
+        out[e, 16] = st[nx + 4]
+        out[e, 17] = estore - st[nx + 10]
+        out[e, 18] = st[it]
+        out[e, 19] = st[itl]
+        out[e, 20] = st[itr]
+        for k in range(oidx.shape[0]):
+            obs[e, k] = out[e, oidx[k]] * oscale[k] + ooff[k]
+
+
+@numba.njit(cache=True)
+def _advance_measure(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, states, pcmd, exc,
+                     msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs):
+    _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, states, pcmd, exc, msq,
+             np.empty((0, 0, 0)))
+    _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc, out, oidx, oscale, ooff, obs)
+    worst = 0.0
+    for e in range(msq.shape[0]):
+        for j in range(2):
+            v = msq[e, j]
+            if not v < 1e300:
+                return math.inf
+            worst = max(worst, v)
+    return worst
+
+
+def step_and_measure(model: DamperModel, states, command, exc, n_sub: int, msq, tip_ref, statics, meas,
+                     obs_map, obs):
+    """``advance_lean`` then ``measure`` in one compiled call (the env's hot path)."""
+    sc = model.scenario
+    wl, _, wr, _ = model.platform_dofs
+    worst = _advance_measure(
+        model.phi, model.gap_matrix, model.work_rows, model.dissipation_forms,
+        model.contact_stiffness, model.contact_damping, sc.damper.friction_coefficient,
+        model.substep, model.n_dof, model.tip_dofs[0], model.tip_dofs[1], tip_ref, n_sub,
+        states, command, exc, msq, model.mass, model.stiffness, wl, wr,
+        float(model.const_force[model.radial_dof]), statics, meas, *obs_map, obs,
+    )
+    if not worst < sc.beam.length**2:
+        raise DivergenceError(
+            f"simulation diverged: tip displacement is non-finite or exceeds the blade length "
+            f"(substep={model.substep} s); use a shorter control_period or check the parameters"
+        )
+
+
+_NO_IDX = np.zeros(0, dtype=np.int64)
+_NO_F = np.zeros(0)
+_NO_OBS = np.zeros((0, 0), dtype=np.float32)
+
+
+def measure(model: DamperModel, states, statics, excitation, out=None, obs_map=None, obs=None) -> np.ndarray:
+    """Rig signals, contact forces and the energy ledger of each state, (n_env, len(MEAS_FIELDS)).
+
+    ``statics`` = (tip0_L, tip0_R, dtip_L/dP, dtip_R/dP, rel0, drel/dP): static tip and
+    platform positions under the base load and their change per newton of actuator load.
+    ``obs_map`` = (indices, scales, offsets) fills ``obs`` (float32) with
+    ``out[:, indices] * scales + offsets``.
+    """
+    if out is None:
+        out = np.empty((states.shape[0], len(MEAS_FIELDS)))
+    wl, _, wr, _ = model.platform_dofs
+    _measure(
+        states, model.gap_matrix, model.contact_stiffness, model.contact_damping,
+        model.scenario.damper.friction_coefficient, model.mass, model.stiffness, model.n_dof,
+        model.tip_dofs[0], model.tip_dofs[1], wl, wr, float(model.const_force[model.radial_dof]),
+        np.asarray(statics, float), excitation, out,
+        *(obs_map if obs_map is not None else (_NO_IDX, _NO_F, _NO_F)),
+        obs if obs is not None else _NO_OBS,
+    )
+    return out
 
 
 def tip_displacement(model: DamperModel, states) -> np.ndarray:

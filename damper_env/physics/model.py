@@ -294,7 +294,7 @@ def _mode_matrix(base, Minv, G, kc, cc, mu, sl: int, sr: int, n: int, iz: int):
 LEVELS = 3
 
 
-def build_model(scenario: ScenarioParams | None = None, substep: float = 2.5e-4) -> DamperModel:
+def build_model(scenario: ScenarioParams | None = None, substep: float = 5e-4) -> DamperModel:
     """Validate, assemble and discretise the model once for substep ``substep`` (s).
 
     Results are cached on (scenario, substep): building takes about a second.

@@ -1,0 +1,466 @@
+"""Gymnasium env: semi-active (or passive) underplatform damper on a blade pair."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from ..physics import core
+from ..physics.model import DamperModel, build_model
+from ..physics.params import ScenarioParams, check_real
+
+__all__ = ["SemiActiveDamperEnv", "EnvConfig", "make_config", "TIP_REF", "PLATFORM_REF"]
+
+#: reference tip amplitude for the reward and observation scaling, m
+TIP_REF = 2.0e-3
+#: reference platform relative displacement for the observation scaling, m
+PLATFORM_REF = 1.0e-4
+#: reference angular frequency for velocity scaling, rad/s (25 Hz)
+OMEGA_REF = 2.0 * math.pi * 25.0
+#: default substep of the physics core, s
+SUBSTEP = 5.0e-4
+
+_PHYSICS_GROUPS = ("beam", "damper", "excitation", "actuator")
+
+
+@dataclasses.dataclass(frozen=True)
+class EnvConfig:
+    """Validated, immutable configuration shared by the single and the vector env."""
+
+    scenario: ScenarioParams
+    actuation: str
+    excitation_frequency: float | None
+    control_period: float
+    substeps: int
+    start: str
+    warmup: float
+    privileged: bool
+    effort_weight: float
+
+    @property
+    def frequency_band(self) -> tuple[float, float]:
+        return self.scenario.band
+
+
+def _apply_overrides(sc: ScenarioParams, physics: dict | None) -> ScenarioParams:
+    """Apply ``{"damper": {"friction_coefficient": 0.5}, "material_loss": 1e-4, ...}``."""
+    if physics is None:
+        return sc
+    if not isinstance(physics, dict):
+        raise TypeError(f"physics must be a dict of overrides, got {type(physics).__name__}")
+    top = {}
+    for key, val in physics.items():
+        if key in _PHYSICS_GROUPS:
+            group = getattr(sc, key)
+            if not isinstance(val, dict):
+                raise TypeError(f"physics[{key!r}] must be a dict, got {type(val).__name__}")
+            names = {f.name for f in dataclasses.fields(group)}
+            for k in val:
+                if k not in names:
+                    raise TypeError(f"unknown physics parameter {key}.{k}; known: {sorted(names)}")
+            top[key] = dataclasses.replace(group, **val)
+        elif key in ("material_loss", "band"):
+            top[key] = val
+        else:
+            raise TypeError(
+                f"unknown physics override {key!r}; known: {list(_PHYSICS_GROUPS) + ['material_loss', 'band']}"
+            )
+    return dataclasses.replace(sc, **top)
+
+
+def make_config(
+    damper_mass: float = 0.2,
+    excitation_frequency: float | None = None,
+    excitation_amplitude: float | None = None,
+    actuation: str = "semi-active",
+    n_elements: int = 6,
+    control_period: float = 1.0e-3,
+    start: str = "settled",
+    warmup: float = 2.0,
+    privileged: bool = False,
+    effort_weight: float = 0.0,
+    physics: dict | None = None,
+) -> EnvConfig:
+    """Validate the env arguments (see ``SemiActiveDamperEnv``) and build the config."""
+    if actuation not in ("semi-active", "passive"):
+        raise ValueError(f"actuation={actuation!r} must be 'semi-active' or 'passive'")
+    if start not in ("settled", "rest"):
+        raise ValueError(f"start={start!r} must be 'settled' or 'rest'")
+    sc = _apply_overrides(ScenarioParams(), physics)
+    mass = check_real("damper_mass", damper_mass, 0.0, 10.0)
+    if isinstance(n_elements, bool) or not isinstance(n_elements, (int, np.integer)) or not 1 <= n_elements <= 60:
+        raise ValueError(f"n_elements={n_elements!r} must be an integer in [1, 60]")
+    exc = sc.excitation
+    if excitation_amplitude is not None:
+        exc = dataclasses.replace(exc, amplitude=check_real("excitation_amplitude", excitation_amplitude, 0.0, 1e5, low_open=False))
+    sc = dataclasses.replace(
+        sc,
+        damper=dataclasses.replace(sc.damper, mass=mass),
+        excitation=exc,
+        n_elements=int(n_elements),
+    )
+    lo, hi = sc.band
+    if excitation_frequency is not None:
+        excitation_frequency = check_real("excitation_frequency", excitation_frequency, 0.0, 1000.0)
+    dt = check_real("control_period", control_period, 0.0, 0.02)
+    sub = dt / SUBSTEP
+    n_sub = max(1, int(round(sub)))
+    if abs(n_sub * SUBSTEP - dt) > 1e-12 * max(1.0, dt) and dt > SUBSTEP:
+        raise ValueError(
+            f"control_period={control_period!r} must be a multiple of the {SUBSTEP} s substep "
+            "(or shorter than it)"
+        )
+    warm = check_real("warmup", warmup, 0.0, 60.0, low_open=False)
+    ew = check_real("effort_weight", effort_weight, 0.0, None, low_open=False)
+    return EnvConfig(
+        scenario=sc,
+        actuation=actuation,
+        excitation_frequency=excitation_frequency,
+        control_period=dt,
+        substeps=n_sub,
+        start=start,
+        warmup=warm,
+        privileged=bool(privileged),
+        effort_weight=ew,
+    )
+
+
+class DamperSim:
+    """Batched simulation state and measurement logic shared by the envs (no RNG)."""
+
+    def __init__(self, cfg: EnvConfig, n_env: int):
+        self.cfg = cfg
+        self.n_env = n_env
+        sub = min(SUBSTEP, cfg.control_period)
+        self.model: DamperModel = build_model(cfg.scenario, sub)
+        sc = cfg.scenario
+        self.f_c = float(self.model.const_force[self.model.radial_dof])  # N, outward
+        self.max_load = sc.actuator.max_load
+        self.semi_active = cfg.actuation == "semi-active"
+        self.states = np.zeros((n_env, self.model.layout.size))
+        self.command = np.zeros(n_env)  # actuator command, N
+        self.msq = np.zeros((n_env, 2))
+        self.frequency = np.full(n_env, sc.excitation.frequency)
+        self.exc = core.excitation_array(self.frequency, sc.excitation.amplitude, 0.0, sc.excitation.interblade_phase, n_env)
+        self.last_action = np.zeros(n_env)
+        # static tips / platforms under the base load and per newton of actuator load
+        s0 = core.initial_state(self.model, 0.0, 1)[0]
+        s1 = core.initial_state(self.model, 1000.0, 1)[0]
+        tl, tr = self.model.tip_dofs
+        wl, _, wr, _ = self.model.platform_dofs
+        self.statics = np.array([
+            s0[tl], s0[tr], (s1[tl] - s0[tl]) / 1000.0, (s1[tr] - s0[tr]) / 1000.0,
+            s0[wl] - s0[wr], ((s1[wl] - s1[wr]) - (s0[wl] - s0[wr])) / 1000.0,
+        ])
+        self._tip_ref = np.ascontiguousarray(self.statics[:4])
+        self.meas = np.zeros((n_env, len(core.MEAS_FIELDS)))
+        mu = sc.damper.friction_coefficient
+        # observation = meas[:, idx] * scale + offset
+        idx = [0, 1, 2, 3, 4, 5, 6]
+        scale = [1 / PLATFORM_REF, 1 / (PLATFORM_REF * OMEGA_REF), 1 / TIP_REF, 1 / TIP_REF, 2 / self.max_load, 1, 1]
+        off = [0, 0, 0, 0, -1, 0, 0]
+        if cfg.privileged:
+            idx += [7, 8, 9, 10, 11, 12]
+            scale += [1 / self.max_load] * 2 + [1 / (mu * self.max_load)] * 2 + [1 / 3] * 2
+            off += [0] * 6
+        self._obs_map = (np.array(idx, dtype=np.int64), np.array(scale, float), np.array(off, float))
+        self.obs = np.zeros((n_env, len(idx)), dtype=np.float32)
+
+    # -- actuation ---------------------------------------------------------------
+    def command_from_action(self, action: np.ndarray) -> np.ndarray:
+        """Actuator command (N) for actions in [-1, 1]: total radial load (a+1)/2 * max_load."""
+        if not self.semi_active:
+            return np.zeros(action.shape[0])
+        return 0.5 * (action + 1.0) * self.max_load - self.f_c
+
+    def action_for_total_load(self, total):
+        """Inverse map: the constant action whose commanded total radial load is ``total`` N."""
+        return 2.0 * np.asarray(total, float) / self.max_load - 1.0
+
+    # -- reset / step -------------------------------------------------------------
+    def reset_index(self, i: int, frequency: float, phase0: float, start: str):
+        """Reset env ``i`` to rest (or settled under the passive load) at ``frequency`` Hz."""
+        sc = self.cfg.scenario
+        self.frequency[i] = frequency
+        self.exc[i] = core.excitation_array(frequency, sc.excitation.amplitude, phase0, sc.excitation.interblade_phase, 1)[0]
+        self.states[i] = core.initial_state(self.model, 0.0, 1)[0]
+        self.command[i] = 0.0
+        self.msq[i] = 0.0
+        self.last_action[i] = self.action_for_total_load(self.f_c) if self.semi_active else 0.0
+        if start == "settled" and self.cfg.warmup > 0:
+            n = int(round(self.cfg.warmup / self.model.substep))
+            row = self.states[i : i + 1]
+            core.advance(self.model, row, 0.0, self.exc[i : i + 1], n)
+            self.states[i] = row[0]
+        lay = self.model.layout
+        # the episode's clock, energy and counters start here
+        t_warm = self.states[i, lay.time]
+        self.exc[i, 2] += 2 * np.pi * frequency * t_warm
+        self.exc[i, 3] += 2 * np.pi * frequency * t_warm
+        self.states[i, lay.time] = 0.0
+        self.states[i, lay.w_ext : lay.d_fric + 2] = 0.0
+        self.states[i, lay.unsettled] = 0.0
+        self.states[i, lay.stored_ref] = core._stored_energy(self.model, self.states[i : i + 1])[0]
+        core.measure(self.model, self.states, self.statics, self.exc, self.meas, self._obs_map, self.obs)
+
+    def step(self, actions: np.ndarray) -> np.ndarray:
+        """Advance all envs one control period; return the mean square dynamic tips (n, 2), m^2."""
+        if self.semi_active:
+            self.command = 0.5 * (actions + 1.0) * self.max_load - self.f_c
+        core.step_and_measure(self.model, self.states, self.command, self.exc, self.cfg.substeps, self.msq,
+                              self._tip_ref, self.statics, self.meas, self._obs_map, self.obs)
+        return self.msq
+
+    # -- measurements ---------------------------------------------------------------
+    def total_load(self) -> np.ndarray:
+        """Total radial load on the damper: centrifugal + gravity + achieved actuator load, N."""
+        return self.meas[:, 4].copy()
+
+    def dynamic_tip(self) -> np.ndarray:
+        """Tip displacement about the static position under the current load, m, (n, 2)."""
+        return self.meas[:, 2:4].copy()
+
+    def observation(self) -> np.ndarray:
+        """Current observations (n, n_obs) float32 (a copy)."""
+        out = self.obs
+        if not (np.abs(out[:, :4]).max() <= OBS_BOUND):  # also catches NaN
+            raise core.DivergenceError(
+                "observation is non-finite or beyond the physical range: the simulation diverged"
+            )
+        return out.copy()
+
+    def info(self, i: int, reward_terms: dict) -> dict:
+        m = self.meas[i]
+        return {
+            "time": float(m[18]),
+            "tip_displacement": m[19:21].copy(),
+            "tip_dynamic": m[2:4].copy(),
+            "normal_force": m[7:9].copy(),
+            "friction_force": m[9:11].copy(),
+            "radial_load": float(m[4]),
+            "actuator_command": float(self.command[i] + self.f_c),
+            "excitation_frequency": float(self.frequency[i]),
+            "mean_square_tip": self.msq[i].copy(),
+            "energy": {
+                "input": float(m[13]),
+                "friction": m[14:16].copy(),
+                "material": float(m[16]),
+                "stored": float(m[17]),
+            },
+            **reward_terms,
+        }
+
+    def rewards(self, msq: np.ndarray, actions: np.ndarray):
+        """(reward (n,), vibration term (n,), effort term (n,))."""
+        vib = msq.sum(axis=1) * (-0.5 / TIP_REF**2)
+        if self.cfg.effort_weight == 0.0:
+            return vib, vib, np.zeros_like(vib)
+        eff = -self.cfg.effort_weight * (actions - self.last_action) ** 2
+        return vib + eff, vib, eff
+
+
+#: bound of the scaled vibration signals; a state beyond it is reported as a divergence
+OBS_BOUND = 1.0e4
+
+
+def _obs_space(privileged: bool) -> spaces.Box:
+    n = 7 + (6 if privileged else 0)
+    low = np.full(n, -OBS_BOUND, dtype=np.float32)
+    high = np.full(n, OBS_BOUND, dtype=np.float32)
+    low[4:7] = -1.0
+    high[4:7] = 1.0
+    if privileged:
+        low[7:] = -2.0
+        high[7:] = 2.0
+        low[7:9] = 0.0
+        low[11:] = 0.0
+        high[11:] = 1.0
+    return spaces.Box(low, high, dtype=np.float32)
+
+
+class SemiActiveDamperEnv(gym.Env):
+    """Two turbine blades with a cottage-roof underplatform friction damper whose radial
+    (normal) load is set by a fast actuator.
+
+    ## Description
+    Two identical cantilever Timoshenko blades (1.2 m, six elements each) are excited by
+    an engine-order aerodynamic load near their first bending resonance, the right blade
+    lagging the left by the inter-blade phase angle. A wedge ("cottage-roof") damper of
+    mass ``damper_mass`` sits under their platforms at 0.2 m from the root, pressed
+    outward by centrifugal force; each face is a unilateral contact with a Jenkins
+    (spring + Coulomb slider) friction law. In ``"semi-active"`` mode a piezoelectric
+    actuator sets the total radial load on the damper each control period; in
+    ``"passive"`` mode the damper is loaded by its own centrifugal force only. The goal
+    is to keep the blades' vibration (which drives high-cycle fatigue) low across the
+    excitation band. Physics and units: ``damper_env.physics``.
+
+    ## Action Space
+    ``Box(-1, 1, (1,), float32)``: the commanded total radial load on the damper,
+    ``P_cmd = (a + 1) / 2 * max_load`` N, with ``max_load`` = 23.7 kN (1.2 x the
+    centrifugal load of a 0.5 kg damper at 3000 rpm), so ``a = -1`` releases the damper
+    and a constant action reproduces any passive design of 0.1-0.5 kg
+    (``a = 2 m Omega^2 R / max_load - 1``). The achieved load follows the command through
+    a first-order lag of 0.3 ms (about 530 Hz bandwidth). In ``"passive"`` mode the action
+    is accepted and ignored. A NaN or infinite action raises ``ValueError``; finite actions
+    outside [-1, 1] are clipped, as the actuator saturates.
+
+    ## Observation Space
+    ``Box(low, high, (7,), float32)`` (13 with ``privileged=True``), bounds +-1e4 on the
+    vibration signals and +-1 on the load and phase; signals a rig can measure:
+
+    | idx | signal | units / scaling |
+    |-----|--------|-----------------|
+    | 0 | platform relative displacement w_L - w_R (about its static value) | m / 1e-4 |
+    | 1 | platform relative velocity | (m/s) / (1e-4 * 2 pi 25) |
+    | 2 | left blade tip displacement about its static position (tip timing) | m / 2e-3 |
+    | 3 | right blade tip displacement about its static position | m / 2e-3 |
+    | 4 | achieved total radial load on the damper | 2 P / max_load - 1 |
+    | 5 | sin of the excitation phase (once-per-rev signal times engine order) | - |
+    | 6 | cos of the excitation phase | - |
+
+    Privileged extras (simulator internals): normal forces L/R / max_load, friction
+    forces L/R / (mu max_load), face statuses L/R / 3 (0 open, 1 stick, 2-3 slip).
+
+    ## Rewards
+    ``reward = vibration + effort`` with ``vibration = -mean(tip_L^2 + tip_R^2) / 2 /
+    (2 mm)^2`` over the substeps of the control period (tip displacements about their
+    static position), so the passive optimum near resonance scores about -1 per step, and
+    ``effort = -effort_weight * (a - a_prev)^2`` (default weight 0). Both terms are in
+    ``info`` (``reward_vibration``, ``reward_effort``) and sum exactly to the reward.
+
+    ## Starting State
+    ``start="settled"`` (default): the damper rests in its static seat and the pair is run
+    for ``warmup`` s (2 s) under the passive load of its own centrifugal force, so the
+    episode starts in the passive steady response; ``start="rest"`` starts from the
+    static rest state. The excitation frequency is drawn uniformly from
+    ``frequency_band`` (22-29 Hz) at each reset unless fixed by ``excitation_frequency``
+    or by ``reset(options={"excitation_frequency": f})``; the initial excitation phase is
+    drawn uniformly in [0, 2 pi). ``options={"start": "rest"}`` overrides the start.
+
+    ## Episode End
+    No termination: the system has no failure state. Truncation after
+    ``max_episode_steps`` = 1000 control periods (1 s, 23 excitation cycles). From a
+    settled start and under a constant load the response is steady throughout; a change
+    of load settles within about 0.3 s (see the README for how this was measured).
+    A diverging simulation raises ``damper_env.physics.DivergenceError``.
+
+    ## Arguments
+    ``gymnasium.make("damper_env/SemiActiveDamper-v0", **kwargs)`` with
+    ``damper_mass`` (kg, default 0.2), ``excitation_frequency`` (Hz or None = drawn from
+    the band), ``excitation_amplitude`` (N/m, default 120), ``actuation``
+    (``"semi-active"`` or ``"passive"``), ``n_elements`` (per blade, default 6),
+    ``control_period`` (s, default 1e-3, a multiple of the 0.5 ms substep),
+    ``start`` (``"settled"``/``"rest"``), ``warmup`` (s), ``privileged`` (bool),
+    ``effort_weight`` (>= 0), ``physics`` (dict of overrides, e.g.
+    ``{"damper": {"friction_coefficient": 0.5}}``), ``render_mode``
+    (``"rgb_array"`` or ``"human"``). Bad values raise ``ValueError`` naming the
+    argument; unknown arguments raise ``TypeError``.
+
+    ## Version History
+    * v0: initial version.
+    """
+
+    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 30}
+
+    def __init__(self, render_mode: str | None = None, **kwargs: Any):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode={render_mode!r} must be one of {self.metadata['render_modes']} or None")
+        self.cfg = make_config(**kwargs)
+        self.render_mode = render_mode
+        self.sim = DamperSim(self.cfg, 1)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
+        self.observation_space = _obs_space(self.cfg.privileged)
+        self.frequency_band = self.cfg.frequency_band
+        self._renderer = None
+        self._needs_reset = True
+        self._a = np.zeros(1)
+
+    @property
+    def model(self) -> DamperModel:
+        return self.sim.model
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        freq, start = _reset_options(self.cfg, options, self.np_random)
+        phase0 = float(self.np_random.uniform(0.0, 2 * np.pi))
+        self.sim.reset_index(0, freq, phase0, start)
+        self._needs_reset = False
+        obs = self.sim.observation()[0]
+        info = self.sim.info(0, {"reward_vibration": 0.0, "reward_effort": 0.0})
+        if self.render_mode == "human":
+            self.render()
+        return obs, info
+
+    def step(self, action):
+        try:
+            a = float(action[0]) if len(action) == 1 else math.nan
+        except TypeError:
+            a = float(action)
+        if not math.isfinite(a):
+            raise ValueError(f"action={action!r} must be one finite number (got NaN, inf or a wrong shape)")
+        self._a[0] = min(1.0, max(-1.0, a))
+        sim = self.sim
+        msq = sim.step(self._a)
+        vib = -0.5 * (msq[0, 0] + msq[0, 1]) / TIP_REF**2
+        eff = -sim.cfg.effort_weight * (self._a[0] - sim.last_action[0]) ** 2
+        reward = vib + eff
+        sim.last_action[0] = self._a[0]
+        obs = sim.observation()[0]
+        info = sim.info(0, {"reward_vibration": float(vib), "reward_effort": float(eff)})
+        if self.render_mode == "human":
+            self.render()
+        return obs, float(reward), False, False, info
+
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
+            return None
+        from .render import draw_frame
+
+        frame = draw_frame(self.sim, 0)
+        if self.render_mode == "rgb_array":
+            return frame
+        if self._renderer is None:
+            from .render import HumanViewer
+
+            self._renderer = HumanViewer()
+        self._renderer.show(frame)
+        return None
+
+    def close(self):
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+def _check_action(action, n: int) -> np.ndarray:
+    a = np.asarray(action, dtype=np.float64).reshape(n, -1)
+    if a.shape[1] != 1:
+        raise ValueError(f"action must have shape ({n}, 1) or ({n},); got shape {np.shape(action)}")
+    a = a[:, 0]
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"action={np.asarray(action).tolist()} must be finite (got NaN or inf)")
+    return np.clip(a, -1.0, 1.0)
+
+
+def _reset_options(cfg: EnvConfig, options: dict | None, rng: np.random.Generator):
+    options = dict(options or {})
+    unknown = set(options) - {"excitation_frequency", "start"}
+    if unknown:
+        raise TypeError(f"unknown reset option(s) {sorted(unknown)}; known: ['excitation_frequency', 'start']")
+    lo, hi = cfg.frequency_band
+    freq = options.get("excitation_frequency", cfg.excitation_frequency)
+    # draw even when fixed so that the RNG stream does not depend on the options
+    drawn = float(rng.uniform(lo, hi))
+    if freq is None:
+        freq = drawn
+    freq = check_real("excitation_frequency", freq, 0.0, 1000.0)
+    start = options.get("start", cfg.start)
+    if start not in ("settled", "rest"):
+        raise ValueError(f"start={start!r} must be 'settled' or 'rest'")
+    return freq, start
