@@ -1,0 +1,187 @@
+"""PNG plots of ``evaluate.py`` (matplotlib, Agg backend)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .controllers import CLASSICAL_LAWS  # noqa: E402
+from .evaluation import EvalSettings, evaluate_controller, evaluate_passive  # noqa: E402
+
+__all__ = ["make_all"]
+
+
+def _fr_plot(path, best, sweep, oracle, laws, agents):
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for fr in sweep:
+        if fr.name != best.name:
+            ax.plot(fr.frequencies[fr.in_band], fr.tip_amplitude[fr.in_band] * 1e3, color="0.75", lw=0.8)
+    ax.plot([], [], color="0.75", lw=0.8, label="passive 0.1-0.5 kg")
+    ax.plot(best.frequencies[best.in_band], best.tip_amplitude[best.in_band] * 1e3, "k", lw=2,
+            label=f"passive optimum ({best.params['damper_mass_kg']:.2f} kg)")
+    ax.plot(oracle.frequencies[oracle.in_band], oracle.tip_amplitude[oracle.in_band] * 1e3, "k--", label="scheduled oracle")
+    for fr in laws.values():
+        ax.plot(fr.frequencies[fr.in_band], fr.tip_amplitude[fr.in_band] * 1e3, lw=1.2, label=fr.name)
+    for fr in agents:
+        ax.plot(fr.frequencies[fr.in_band], fr.tip_amplitude[fr.in_band] * 1e3, lw=1.5, label=fr.name)
+    ax.set_xlabel("excitation frequency (Hz)")
+    ax.set_ylabel("steady tip amplitude, larger blade (mm)")
+    ax.set_title("Frequency response across the band")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _bar_plot(path, rows):
+    rows = [r for r in rows if r["name"] != "passive_optimum"]
+    names = [r["name"] for r in rows]
+    vals = [r["band_peak_tip_amplitude_m"] * 1e3 for r in rows]
+    err = [r.get("band_peak_std_m", 0.0) * 1e3 for r in rows]
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    colors = ["0.6" if n.startswith("passive") else "tab:blue" for n in names]
+    ax.bar(range(len(vals)), vals, yerr=err, color=colors, capsize=3)
+    ref = min(r["band_peak_tip_amplitude_m"] for r in rows if r["name"].startswith("passive_")) * 1e3
+    ax.axhline(ref, color="k", ls="--", lw=1, label="passive optimum")
+    ax.set_xticks(range(len(vals)))
+    ax.set_xticklabels(names, rotation=60, ha="right", fontsize=7)
+    ax.set_ylabel("band-peak tip amplitude (mm)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _record(designs, f, settings):
+    """Time histories over the window at frequency ``f`` for (label, kind, obj, env_kwargs)."""
+    out = []
+    for label, kind, obj, kw in designs:
+        if kind == "passive":
+            _, hist = evaluate_passive(obj, [f], [True], settings, kw, record=0)
+        else:
+            _, hist = evaluate_controller(obj, [f], [True], settings, kw, record=0)
+        out.append((label, hist))
+    return out
+
+
+def _time_plot(path, recs, f):
+    fig, ax = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    for label, hist in recs:
+        t = np.array([h["time"] for h in hist])
+        t = t - t[0]
+        sel = t <= 0.2
+        tip = np.array([h["tip"] for h in hist])
+        ax[0].plot(t[sel], tip[sel, 1] * 1e3, label=f"{label} (right)")
+        ax[1].plot(t[sel], np.array([h["command"] for h in hist])[sel] / 1e3, label=label)
+        fr = np.array([h["friction"] for h in hist])
+        ax[2].plot(t[sel], fr[sel, 0] / 1e3, label=f"{label} left")
+        ax[2].plot(t[sel], fr[sel, 1] / 1e3, ls="--", label=f"{label} right")
+    ax[0].set_ylabel("tip displacement (mm)")
+    ax[1].set_ylabel("commanded radial load (kN)")
+    ax[2].set_ylabel("friction force (kN)")
+    ax[2].set_xlabel("time in the steady window (s)")
+    ax[0].set_title(f"Steady response at {f:.2f} Hz (passive optimum's resonance)")
+    for a in ax:
+        a.legend(fontsize=7)
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _hysteresis_plot(path, recs):
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4.5))
+    for label, hist in recs:
+        slip = np.array([h["slip"] for h in hist])
+        fr = np.array([h["friction"] for h in hist])
+        for j, side in enumerate(("left", "right")):
+            ax[j].plot((slip[:, j] - slip[:, j].mean()) * 1e6, fr[:, j] / 1e3, lw=1, label=label)
+            ax[j].set_title(f"{side} face")
+    for a in ax:
+        a.set_xlabel("tangential relative displacement about its mean (um)")
+        a.set_ylabel("friction force (kN)")
+        a.legend(fontsize=7)
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _seed_time_figs(path, f, settings):
+    """Seed Figs. 16-19: friction force and energy dissipated on the left and right blade at 0.1 kg."""
+    from damper_env.envs.vector import DamperVectorEnv
+
+    venv = DamperVectorEnv(1, max_episode_steps=None, actuation="passive", damper_mass=0.1, start="rest")
+    venv.reset(seed=0, options={"excitation_frequency": float(f)})
+    n = int(round((0.5 if settings.quick else 1.0) / venv.cfg.control_period))
+    t, fr, en = [], [], []
+    for _ in range(n):
+        _, _, _, _, info = venv.step(np.zeros((1, 1)))
+        t.append(info["time"][0])
+        fr.append(info["friction_force"][0])
+        en.append(info["energy"]["friction"][0])
+    t, fr, en = np.array(t), np.array(fr), np.array(en)
+    fig, ax = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
+    for j, side in enumerate(("left", "right")):
+        ax[0, j].plot(t, fr[:, j] / 1e3)
+        ax[0, j].set_title(f"Fig. {16 + j}: friction force, {side} blade, 0.1 kg")
+        ax[0, j].set_ylabel("friction force (kN)")
+        ax[1, j].plot(t, en[:, j])
+        ax[1, j].set_title(f"Fig. {18 + j}: energy dissipated, {side} blade, 0.1 kg")
+        ax[1, j].set_ylabel("cumulative energy (J)")
+        ax[1, j].set_xlabel("time from rest (s)")
+    for a in ax.ravel():
+        a.grid(alpha=0.3)
+    fig.suptitle(f"Seed paper's Figs. 16-19 reproduced at {f:.2f} Hz, 120 N/m, start from rest")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _seed_mass_figs(path, sweep):
+    """Seed Figs. 20-21: energy dissipated and friction force against damper mass."""
+    masses = np.array([fr.params["damper_mass_kg"] for fr in sweep])
+    idx = [int(np.argmax(np.where(fr.in_band, fr.tip_amplitude, -np.inf))) for fr in sweep]
+    energy = np.array([fr.friction_energy_per_cycle[i] for fr, i in zip(sweep, idx)])
+    force = np.array([fr.friction_force_amplitude[i] for fr, i in zip(sweep, idx)])
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4.2))
+    ax[0].plot(masses, energy[:, 0] * 1e3, "o-", label="left")
+    ax[0].plot(masses, energy[:, 1] * 1e3, "s-", label="right")
+    ax[0].set_ylabel("energy dissipated per cycle (mJ)")
+    ax[0].set_title("Fig. 20: energy dissipated vs damper mass")
+    ax[1].plot(masses, force[:, 0] / 1e3, "o-", label="left")
+    ax[1].plot(masses, force[:, 1] / 1e3, "s-", label="right")
+    ax[1].set_ylabel("friction force amplitude (kN)")
+    ax[1].set_title("Fig. 21: friction force vs damper mass")
+    for a in ax:
+        a.set_xlabel("damper mass (kg)")
+        a.legend()
+        a.grid(alpha=0.3)
+    fig.suptitle("At each mass's band-peak frequency, steady state")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def make_all(out: Path, settings: EvalSettings, best, sweep, oracle, laws, agents, rows, best_law, tuned,
+             agent_ctrl=None):
+    out = Path(out)
+    _fr_plot(out / "frequency_response.png", best, sweep, oracle, laws, agents)
+    _bar_plot(out / "band_peaks.png", rows)
+    f = best.peak_frequency
+    designs = [("passive optimum", "passive", best.params["damper_mass_kg"], {})]
+    if best_law is not None:
+        designs.append((best_law.name, "ctrl", CLASSICAL_LAWS[best_law.name](**tuned[best_law.name]), {}))
+    if agent_ctrl is not None:
+        designs.append((agent_ctrl[0].name, "ctrl", agent_ctrl[0], agent_ctrl[1]))
+    recs = _record(designs, f, settings)
+    _time_plot(out / "time_histories.png", recs, f)
+    _hysteresis_plot(out / "hysteresis.png", recs)
+    _seed_time_figs(out / "seed_figs16-19.png", f, settings)
+    _seed_mass_figs(out / "seed_figs20-21.png", sweep)

@@ -1,0 +1,102 @@
+"""Documented grid search of the classical laws' parameters.
+
+``python -m agents.tuning`` evaluates every candidate on a tuning grid of frequencies
+(coarser than the evaluation grid, 0.25 Hz through the resonance) and writes the
+band-peak tip amplitude of every candidate and the winner of each law to
+``agents/tuned_laws.json``, which ``evaluate.py`` reads. Loads are in N.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .controllers import CLASSICAL_LAWS
+from .evaluation import EvalSettings, evaluate_controller
+
+__all__ = ["search_space", "tune", "TUNED_PATH", "load_tuned"]
+
+TUNED_PATH = Path(__file__).with_name("tuned_laws.json")
+_FC = (2 * math.pi * 50.0) ** 2 * 0.4  # centrifugal load per kg at 3000 rpm and 0.4 m, N/kg
+
+
+def search_space() -> dict:
+    """Candidate parameters of each law (loads expressed via equivalent damper masses)."""
+    kg = lambda m: float(m * _FC)  # noqa: E731
+    return {
+        "lyapunov_switching": [
+            {"high": kg(h), "low": kg(lo)}
+            for h, lo in itertools.product([0.25, 0.35, 0.5, 0.6], [0.0, 0.1, 0.15, 0.2])
+            if lo < h
+        ],
+        "homogeneous_friction": [
+            {"offset": kg(o), "gain": kg(g)}
+            for o, g in itertools.product([0.0, 0.1, 0.15, 0.2], [0.05, 0.1, 0.2, 0.4])
+        ],
+        "synchronous_modulation": [
+            {"mean": kg(m), "amplitude": kg(a), "phase": float(p)}
+            for m, a, p in itertools.product(
+                [0.25, 0.3, 0.35, 0.4], [0.1, 0.15, 0.2, 0.25, 0.3], np.linspace(0, 2 * np.pi, 12, endpoint=False)
+            )
+        ],
+    }
+
+
+def tuning_grid():
+    f = np.concatenate([np.arange(22.5, 25.01, 0.25), [26.0, 27.3, 28.5]])
+    return f, np.ones(f.size, bool)
+
+
+def tune(settings: EvalSettings | None = None, progress: bool = True) -> dict:
+    settings = settings or EvalSettings(duration=2.5, window=0.8)
+    freqs, in_band = tuning_grid()
+    out = {"settings": {"duration_s": settings.duration, "window_s": settings.window,
+                        "frequencies_hz": freqs.tolist()}, "laws": {}}
+    space = search_space()
+    total = sum(len(v) for v in space.values())
+    try:
+        from tqdm import tqdm
+
+        bar = tqdm(total=total, desc="tuning", disable=not progress)
+    except ImportError:  # pragma: no cover
+        bar = None
+    for law, cands in space.items():
+        rows = []
+        for p in cands:
+            fr = evaluate_controller(CLASSICAL_LAWS[law](**p), freqs, in_band, settings)
+            rows.append({"params": p, "band_peak_tip_amplitude_m": fr.band_peak})
+            if bar is not None:
+                bar.update(1)
+        best = min(rows, key=lambda r: r["band_peak_tip_amplitude_m"])
+        out["laws"][law] = {"best": best, "candidates": rows}
+    if bar is not None:
+        bar.close()
+    return out
+
+
+def load_tuned(path: Path = TUNED_PATH) -> dict:
+    """{law: params} of the tuned laws."""
+    data = json.loads(Path(path).read_text())
+    return {k: v["best"]["params"] for k, v in data["laws"].items()}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--out", default=str(TUNED_PATH))
+    args = ap.parse_args(argv)
+    t = time.time()
+    res = tune()
+    res["wall_time_s"] = round(time.time() - t, 1)
+    Path(args.out).write_text(json.dumps(res, indent=1))
+    for law, v in res["laws"].items():
+        print(f"{law}: {v['best']['params']} -> band peak {v['best']['band_peak_tip_amplitude_m'] * 1e3:.3f} mm")
+
+
+if __name__ == "__main__":
+    main()
