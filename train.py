@@ -137,8 +137,12 @@ def main(argv=None) -> Path:
         raise SystemExit(f"error: --total-timesteps={total} must be >= 1")
 
     stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-    run_dir = Path(args.log_dir) / args.algo / f"SemiActiveDamper-v0_seed{args.seed}_{stamp}"
-    run_dir.mkdir(parents=True, exist_ok=True)
+    base = Path(args.log_dir) / args.algo / f"SemiActiveDamper-v0_seed{args.seed}_{stamp}"
+    run_dir, k = base, 1
+    while run_dir.exists():
+        k += 1
+        run_dir = base.with_name(f"{base.name}-{k}")
+    run_dir.mkdir(parents=True)
     set_random_seed(args.seed)
 
     try:

@@ -2,11 +2,13 @@
 
 Run:  python benchmarks/bench_physics.py   (writes benchmarks/results_physics.json)
 
-Default model (mass 0.2 kg, 23.5 Hz, 120 N/m, 6 elements per blade). Measured:
+Default model (mass 0.2 kg, 23.5 Hz, 120 N/m, 6 elements per blade, the default substep of
+``build_model``). Measured:
 * our core: simulated seconds per wall-clock second (median of 7 repeats of 1 s, one env);
 * reference (a): scipy.integrate.solve_ivp on the continuous-time equations, the fastest
   of LSODA / BDF / Radau whose tolerance reaches 1 % agreement with our tip amplitude
-  over the last 0.4 s of the 1 s response;
+  over the last 0.4 s of the 1 s response (runs longer than IVP_CAP wall seconds are
+  stopped and their cost scaled from the simulated time reached);
 * reference (b): fixed-step classical RK4 at its stability-limited step (largest h with
   |R(lambda h)| <= 1 for every eigenvalue of the stuck-state system matrix, R the RK4
   amplification polynomial); it is timed over a shorter span and scaled;
@@ -24,6 +26,7 @@ P_act = 0 here (the actuator is idle in this benchmark).
 
 from __future__ import annotations
 
+import inspect
 import json
 import math
 import pathlib
@@ -39,6 +42,12 @@ from damper_env.physics import ScenarioParams, advance, build_model, excitation_
 from damper_env.physics import model as model_mod
 
 OUT = pathlib.Path(__file__).with_name("results_physics.json")
+SUBSTEP = inspect.signature(build_model).parameters["substep"].default
+IVP_CAP = 90.0  # wall seconds allowed to one solve_ivp run before it is stopped and scaled
+
+
+class _Timeout(Exception):
+    pass
 
 
 def make_rhs(model, exc_row):
@@ -50,6 +59,7 @@ def make_rhs(model, exc_row):
     kc, cc = model.contact_stiffness, model.contact_damping
     mu = model.scenario.damper.friction_coefficient
     om, amp, phl, phr = exc_row
+    deadline = [None]
 
     def forces(q, v, z):
         g = G @ q
@@ -76,12 +86,15 @@ def make_rhs(model, exc_row):
         return out, zd
 
     def rhs(t, y):
+        if deadline[0] is not None and time.perf_counter() > deadline[0]:
+            raise _Timeout(t)
         q, v, z = y[:n], y[n : 2 * n], y[2 * n :]
         nt, zd = forces(q, v, z)
         load = F[:, 0] * amp * math.cos(om * t + phl) + F[:, 1] * amp * math.cos(om * t + phr)
         acc = Minv @ (load + fc - K @ q - C @ v - G.T @ nt)
         return np.concatenate([v, acc, zd])
 
+    rhs.deadline = deadline
     return rhs
 
 
@@ -131,9 +144,9 @@ def main():
     ex = sc.excitation
     tracemalloc.start()
     t0 = time.perf_counter()
-    model_mod._build.__wrapped__(sc, 2.5e-4)
+    model_mod._build.__wrapped__(sc, SUBSTEP)
     build_time = time.perf_counter() - t0
-    model = build_model(sc)
+    model = build_model(sc, SUBSTEP)
     h = model.substep
     exc = excitation_array(ex.frequency, ex.amplitude, 0.0, ex.interblade_phase, 1)
     n1 = int(round(1.0 / h))
@@ -162,7 +175,17 @@ def main():
     for method in ("LSODA", "BDF", "Radau"):
         for rtol in (1e-3, 1e-4, 1e-5, 1e-6):
             t0 = time.perf_counter()
-            sol = solve_ivp(rhs, (0.0, 1.0), y0, method=method, rtol=rtol, atol=rtol * 1e-6, t_eval=t_eval)
+            rhs.deadline[0] = t0 + IVP_CAP
+            try:
+                sol = solve_ivp(rhs, (0.0, 1.0), y0, method=method, rtol=rtol, atol=rtol * 1e-6, t_eval=t_eval)
+            except _Timeout as exc_t:
+                t_reached = float(exc_t.args[0])
+                wall = time.perf_counter() - t0
+                ivp.append(dict(method=method, rtol=rtol, ok=False, timeout=True, sim_reached_s=t_reached,
+                                wall=wall, wall_per_sim_s_scaled=wall / max(t_reached, 1e-9)))
+                break  # tighter tolerances are slower still
+            finally:
+                rhs.deadline[0] = None
             wall = time.perf_counter() - t0
             if not sol.success:
                 ivp.append(dict(method=method, rtol=rtol, wall=wall, ok=False, msg=sol.message))
@@ -173,8 +196,6 @@ def main():
             if err < 0.01:
                 if best is None or wall < best["wall"]:
                     best = ivp[-1]
-                break
-            if wall > 120:
                 break
 
     h_rk, lam = rk4_stable_step(model)
@@ -206,12 +227,12 @@ def main():
     OUT.write_text(json.dumps(res, indent=2, default=str))
     print("physics core benchmark (default model, 1 env, 1 core)")
     print(f"{'':34s}{'wall s / sim s':>16s}{'sim s / wall s':>16s}{'x slower':>10s}")
-    print(f"{'ours (exact-exp, h=2.5e-4)':34s}{ours:16.4g}{1 / ours:16.4g}{1.0:10.1f}")
+    print(f"{f'ours (exact-exp, h={h:g})':34s}{ours:16.4g}{1 / ours:16.4g}{1.0:10.1f}")
     if best:
         lab = f"solve_ivp {best['method']} rtol={best['rtol']:g}"
         print(f"{lab:34s}{best['wall']:16.4g}{1 / best['wall']:16.4g}{best['wall'] / ours:10.1f}")
     else:
-        print("solve_ivp: no tolerance reached 1 % (see json)")
+        print(f"solve_ivp: no run reached 1 % within the {IVP_CAP:.0f} s cap (scaled figures below)")
     lab = f"RK4 h={h_rk:.3g} (scaled from {n_rk * h_rk:.3g} s)"
     print(f"{lab:34s}{rk_wall:16.4g}{1 / rk_wall:16.4g}{rk_wall / ours:10.1f}")
     for r in ivp:

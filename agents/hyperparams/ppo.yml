@@ -11,5 +11,4 @@ damper_env/SemiActiveDamper-v0:
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0
-  log_std_init: -1.0
-  policy_kwargs: "dict(net_arch=[64, 64])"
+  policy_kwargs: "dict(log_std_init=-1.0, net_arch=[64, 64])"

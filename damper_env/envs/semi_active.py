@@ -144,7 +144,7 @@ class DamperSim:
         self.semi_active = cfg.actuation == "semi-active"
         self.states = np.zeros((n_env, self.model.layout.size))
         self.command = np.zeros(n_env)  # actuator command, N
-        self.msq = np.zeros((n_env, 2))
+        self.msq = np.zeros((n_env, 4))
         self.frequency = np.full(n_env, sc.excitation.frequency)
         self.exc = core.excitation_array(self.frequency, sc.excitation.amplitude, 0.0, sc.excitation.interblade_phase, n_env)
         self.last_action = np.zeros(n_env)
@@ -209,7 +209,12 @@ class DamperSim:
         core.measure(self.model, self.states, self.statics, self.exc, self.meas, self._obs_map, self.obs)
 
     def step(self, actions: np.ndarray) -> np.ndarray:
-        """Advance all envs one control period; return the mean square dynamic tips (n, 2), m^2."""
+        """Advance all envs one control period; return the tip measures (n, 4), m^2.
+
+        Columns: mean over the substeps of tip_L^2, tip_R^2, A_L^2, A_R^2 with the squared
+        instantaneous amplitude A^2 = tip^2 + (tip velocity / omega)^2 (tips about their
+        static position under the current load).
+        """
         if self.semi_active:
             self.command = 0.5 * (actions + 1.0) * self.max_load - self.f_c
         core.step_and_measure(self.model, self.states, self.command, self.exc, self.cfg.substeps, self.msq,
@@ -245,7 +250,8 @@ class DamperSim:
             "radial_load": float(m[4]),
             "actuator_command": float(self.command[i] + self.f_c),
             "excitation_frequency": float(self.frequency[i]),
-            "mean_square_tip": self.msq[i].copy(),
+            "mean_square_tip": self.msq[i, :2].copy(),
+            "tip_amplitude_sq": self.msq[i, 2:].copy(),
             "energy": {
                 "input": float(m[13]),
                 "friction": m[14:16].copy(),
@@ -257,7 +263,7 @@ class DamperSim:
 
     def rewards(self, msq: np.ndarray, actions: np.ndarray):
         """(reward (n,), vibration term (n,), effort term (n,))."""
-        vib = msq.sum(axis=1) * (-0.5 / TIP_REF**2)
+        vib = msq[:, 2:].sum(axis=1) * (-0.5 / TIP_REF**2)
         if self.cfg.effort_weight == 0.0:
             return vib, vib, np.zeros_like(vib)
         eff = -self.cfg.effort_weight * (actions - self.last_action) ** 2
@@ -327,9 +333,13 @@ class SemiActiveDamperEnv(gym.Env):
     forces L/R / (mu max_load), face statuses L/R / 3 (0 open, 1 stick, 2-3 slip).
 
     ## Rewards
-    ``reward = vibration + effort`` with ``vibration = -mean(tip_L^2 + tip_R^2) / 2 /
-    (2 mm)^2`` over the substeps of the control period (tip displacements about their
-    static position), so the passive optimum near resonance scores about -1 per step, and
+    ``reward = vibration + effort`` with ``vibration = -(A_L^2 + A_R^2) / 2 / (2 mm)^2``,
+    where ``A^2 = x^2 + (xdot / omega)^2`` is the squared instantaneous amplitude of a
+    blade tip's vibration at the excitation frequency omega (x about its static position),
+    averaged over the substeps of the control period. In steady harmonic motion A is the
+    tip amplitude, so the term is the mean square tip displacement without its
+    twice-per-cycle ripple; the passive optimum at resonance scores about -2 per step and
+    off resonance well under -1. And
     ``effort = -effort_weight * (a - a_prev)^2`` (default weight 0). Both terms are in
     ``info`` (``reward_vibration``, ``reward_effort``) and sum exactly to the reward.
 
@@ -406,7 +416,7 @@ class SemiActiveDamperEnv(gym.Env):
         self._a[0] = min(1.0, max(-1.0, a))
         sim = self.sim
         msq = sim.step(self._a)
-        vib = -0.5 * (msq[0, 0] + msq[0, 1]) / TIP_REF**2
+        vib = -0.5 * (msq[0, 2] + msq[0, 3]) / TIP_REF**2
         eff = -sim.cfg.effort_weight * (self._a[0] - sim.last_action[0]) ** 2
         reward = vib + eff
         sim.last_action[0] = self._a[0]

@@ -81,7 +81,7 @@ class DamperVectorEnv(VectorEnv):
             self.reset_index(i, s, options)
         self._autoreset[:] = False
         obs = self.sim.observation()
-        return obs, self._infos(np.zeros((self.num_envs, 2)), np.zeros(self.num_envs), np.zeros(self.num_envs))
+        return obs, self._infos(np.zeros((self.num_envs, 4)), np.zeros(self.num_envs), np.zeros(self.num_envs))
 
     def step(self, actions):
         a = _check_action(actions, self.num_envs)
@@ -106,6 +106,7 @@ class DamperVectorEnv(VectorEnv):
         obs = self.sim.observation()
         return obs, reward, terminated, truncated, self._infos(msq, vib, eff)
 
+
     def _infos(self, msq, vib, eff) -> dict:
         m = self.sim.meas
         return {
@@ -117,7 +118,8 @@ class DamperVectorEnv(VectorEnv):
             "radial_load": m[:, 4].copy(),
             "actuator_command": self.sim.command + self.sim.f_c,
             "excitation_frequency": self.sim.frequency.copy(),
-            "mean_square_tip": msq.copy(),
+            "mean_square_tip": msq[:, :2].copy(),
+            "tip_amplitude_sq": msq[:, 2:].copy(),
             "energy": {
                 "input": m[:, 13].copy(),
                 "friction": m[:, 14:16].copy(),

@@ -88,6 +88,9 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, state
             gn[r] = s
         acc0 = 0.0
         acc1 = 0.0
+        acc2 = 0.0
+        acc3 = 0.0
+        inv_om2 = 1.0 / (om * om) if om > 0.0 else 0.0
         for k in range(n_sub):
             done = 0
             while done < units:
@@ -228,6 +231,10 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, state
             tr = st[itr] - tref[1] - tref[3] * st[2 * n]
             acc0 += tl * tl
             acc1 += tr * tr
+            vl = st[n + itl]
+            vr = st[n + itr]
+            acc2 += tl * tl + vl * vl * inv_om2
+            acc3 += tr * tr + vr * vr * inv_om2
             if record:
                 hist[e, k, 0] = tl
                 hist[e, k, 1] = tr
@@ -247,6 +254,8 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, state
             st[ist + f] = float(status[f])
         msq[e, 0] = acc0 / n_sub
         msq[e, 1] = acc1 / n_sub
+        msq[e, 2] = acc2 / n_sub
+        msq[e, 3] = acc3 / n_sub
 
 
 #: fields of the per-substep history returned by ``advance(..., history=True)``
@@ -326,7 +335,9 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
             tip - tip0 - dtip/dP * P_actuator (m, m/N); default zeros (absolute tips).
 
     Returns:
-        (mean_sq_tip (n_env, 2) m^2 over the substeps, history or None).
+        (tip_measures (n_env, 4), history or None): the mean over the substeps of
+        tip_L^2, tip_R^2, and of the squared instantaneous amplitudes
+        tip_L^2 + (v_L/omega)^2, tip_R^2 + (v_R/omega)^2 (m^2), tips as set by ``tip_ref``.
     Raises:
         DivergenceError if a state becomes non-finite or a tip exceeds the blade length.
     """
@@ -335,7 +346,7 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
     n_env = states.shape[0]
     pc = np.ascontiguousarray(np.broadcast_to(np.asarray(actuator_command, float), (n_env,)))
     exc = np.ascontiguousarray(excitation, dtype=float)
-    msq = np.empty((n_env, 2))
+    msq = np.empty((n_env, 4))
     hist = np.empty((n_env, n_sub, len(HIST_FIELDS))) if history else np.empty((n_env, 0, 0))
     sc = model.scenario
     _advance(
@@ -374,7 +385,7 @@ def advance_lean(model: DamperModel, states, command, exc, n_sub: int, msq, tip_
     """``advance`` without argument conversion, for the env's hot path.
 
     ``command`` (n_env,) float64 and ``exc`` (n_env, 4) float64 must be contiguous; the
-    mean square tips are written into ``msq`` (n_env, 2). Raises ``DivergenceError``.
+    tip measures (see ``advance``) are written into ``msq`` (n_env, 4). Raises ``DivergenceError``.
     """
     sc = model.scenario
     _advance(
@@ -484,7 +495,7 @@ def _advance_measure(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_su
     _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc, out, oidx, oscale, ooff, obs)
     worst = 0.0
     for e in range(msq.shape[0]):
-        for j in range(2):
+        for j in range(4):
             v = msq[e, j]
             if not v < 1e300:
                 return math.inf

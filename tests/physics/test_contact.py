@@ -12,6 +12,7 @@ Oracles:
 
 from __future__ import annotations
 
+import inspect
 import math
 
 import numpy as np
@@ -32,6 +33,9 @@ from damper_env.physics import (
     initial_state,
 )
 from damper_env.physics.params import GRAVITY
+
+#: the substep the env uses (build_model's default)
+H = inspect.signature(build_model).parameters["substep"].default
 
 
 # ---------------------------------------------------------------------------- statics
@@ -83,12 +87,13 @@ def test_jenkins_loop_energy_per_cycle():
     loop is a Jenkins loop with these two levels. Three independent numbers are
     compared: the core's friction ledger, the quadrature sum T ds of the recorded
     loop, and the closed form with X the measured half range of s.
-    Measured: ledger vs closed form 0.01 %, vs loop area 0.2 % (the quadrature of the
-    sampled loop at 2.5e-4 s is the less accurate one).
+    Measured at the default substep: see the report (ledger vs closed form and vs the
+    loop area well inside 0.5 %; the quadrature of the sampled loop is the less
+    accurate one).
     """
     b = math.radians(45.0)
     mu, kt = 0.3, 1.0e8
-    f = 25.0  # 160 substeps of 2.5e-4 s per cycle
+    f = 25.0  # an integer number of substeps per cycle
     amp = 400.0
     sc = ScenarioParams(
         damper=DamperParams(contact_damping_ratio=0.0, friction_coefficient=mu, tangential_stiffness=kt),
@@ -243,15 +248,15 @@ def _run_coulomb_oscillator(r: float, substep: float):
 @pytest.mark.parametrize(
     "r, substep",
     [
-        (0.7, 2.5e-4),
-        (0.8, 2.5e-4),
-        (1.5, 2.5e-4 / 8),
+        (0.7, H),
+        (0.8, H),
+        (1.5, H / 8),
         pytest.param(
             1.5,
-            2.5e-4,
+            H,
             marks=pytest.mark.xfail(
-                reason="measured 1.02 % at the default substep (first-order stick-slip "
-                "timing, 118 substeps per period); 0.15 % at substep/8. Reported.",
+                reason="first-order stick-slip timing at r = 1.5 (34 Hz): measured +1.0 % at "
+                "2.5e-4 s and +1.9 % at 5e-4 s; +0.15 % / +0.25 % at 1/8 of them. Reported.",
                 strict=False,
             ),
         ),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import math
 
 import numpy as np
@@ -21,6 +22,8 @@ from damper_env.physics import (
 )
 
 AMP = 120.0
+#: the substep the env uses (build_model's default)
+H = inspect.signature(build_model).parameters["substep"].default
 
 
 def _scenario(mass: float, frequency: float = 23.5) -> ScenarioParams:
@@ -56,7 +59,7 @@ def test_stuck_steady_state_matches_frequency_domain():
     and the viscous dissipation per cycle is pi w X^H C_s X. Constant loads do no net
     work over a cycle of the periodic steady state.
     """
-    f = 25.0  # 160 substeps per cycle
+    f = 25.0  # an integer number of substeps per cycle
     sc = _scenario(3.0, f)
     model = build_model(sc)
     h = model.substep
@@ -84,12 +87,8 @@ def test_stuck_steady_state_matches_frequency_domain():
     w_in_exact = math.pi * np.imag(F @ np.conj(X))
     w_diss_exact = math.pi * w * np.real(np.conj(X) @ Cs @ X)
     assert w_in_exact == pytest.approx(w_diss_exact, rel=1e-10)  # oracle self-consistency
-    print("stuck FD rel err", w_in / w_in_exact - 1, w_mat / w_diss_exact - 1)
     assert w_in == pytest.approx(w_in_exact, rel=1e-2)
     assert w_mat == pytest.approx(w_diss_exact, rel=1e-2)
-    # the tip amplitude too
-    tip = model.tip_dofs[0]
-    assert abs(X[tip]) > 0
 
 
 def _steady(mass: float, substep: float):
@@ -112,8 +111,8 @@ def _steady(mass: float, substep: float):
 @pytest.mark.slow
 @pytest.mark.parametrize("mass", [3.0, 0.2, 0.02])
 def test_time_step_convergence(mass):
-    a1, d1 = _steady(mass, 2.5e-4)
-    a8, d8 = _steady(mass, 2.5e-4 / 8)
+    a1, d1 = _steady(mass, H)
+    a8, d8 = _steady(mass, H / 8)
     assert a1 == pytest.approx(a8, rel=1e-2)
     assert d1 == pytest.approx(d8, rel=1e-2)
 

@@ -1,0 +1,166 @@
+"""Benchmark of the Gymnasium layer: single-env step cost and vector-env throughput.
+
+Run:  python benchmarks/bench_env.py   (writes benchmarks/results_env.json)
+
+Measured (all in one run, the compared variants interleaved repeat by repeat so that
+machine load affects both alike; medians over the repeats):
+* single env: wall time per ``step`` of ``gymnasium.make("damper_env/SemiActiveDamper-v0")``
+  (default kwargs and wrappers, random actions drawn before the timed loop, after one
+  reset) vs ``gymnasium.make("Pendulum-v1")``; 7 repeats of 2000 steps. Both envs are
+  stepped past their time limit without a reset (``TimeLimit`` only keeps flagging
+  ``truncated``), so no reset enters the timing.
+* vector env: env steps per second of the native ``DamperVectorEnv`` (one batched physics
+  call, ``max_episode_steps=None``) vs ``gymnasium.vector.SyncVectorEnv`` of the same number
+  of ``gymnasium.make`` single envs (``max_episode_steps`` = 10**9), at 16 and 64 envs;
+  7 repeats, no resets in the timed loop.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import platform
+import statistics
+import time
+
+import gymnasium as gym
+import numpy as np
+
+import damper_env
+from damper_env import ENV_ID
+from damper_env.envs import DamperVectorEnv
+
+OUT = pathlib.Path(__file__).with_name("results_env.json")
+REPEATS = 7
+SINGLE_STEPS = 2000
+VEC_SIZES = (16, 64)
+VEC_ENV_STEPS = 32000  # env steps per repeat (vector steps = VEC_ENV_STEPS / num_envs)
+NO_LIMIT = 10**9
+
+
+def time_single(env, actions) -> float:
+    """Wall seconds per step over ``actions``."""
+    step = env.step
+    t0 = time.perf_counter()
+    for a in actions:
+        step(a)
+    return (time.perf_counter() - t0) / len(actions)
+
+
+def time_vector(env, actions) -> float:
+    """Env steps per second over ``actions`` (n_steps, num_envs, 1)."""
+    step = env.step
+    t0 = time.perf_counter()
+    for a in actions:
+        step(a)
+    dt = time.perf_counter() - t0
+    return actions.shape[0] * actions.shape[1] / dt
+
+
+def bench_single(rng):
+    ours = gym.make(ENV_ID)
+    pend = gym.make("Pendulum-v1")
+    ours.reset(seed=0)
+    pend.reset(seed=0)
+    ours.action_space.seed(0)
+    pend.action_space.seed(0)
+    a_ours = [ours.action_space.sample() for _ in range(SINGLE_STEPS)]
+    a_pend = [pend.action_space.sample() for _ in range(SINGLE_STEPS)]
+    time_single(ours, a_ours[:200])  # warm up (JIT, caches)
+    time_single(pend, a_pend[:200])
+    t_ours, t_pend = [], []
+    for r in range(REPEATS):
+        # alternate the order too, so neither env always runs first
+        if r % 2 == 0:
+            t_ours.append(time_single(ours, a_ours))
+            t_pend.append(time_single(pend, a_pend))
+        else:
+            t_pend.append(time_single(pend, a_pend))
+            t_ours.append(time_single(ours, a_ours))
+    ours.close()
+    pend.close()
+    mo, mp = statistics.median(t_ours), statistics.median(t_pend)
+    return {
+        "steps_per_repeat": SINGLE_STEPS,
+        "repeats": REPEATS,
+        "damper_us_per_step": mo * 1e6,
+        "pendulum_us_per_step": mp * 1e6,
+        "ratio_damper_over_pendulum": mo / mp,
+        "damper_us_all": [t * 1e6 for t in t_ours],
+        "pendulum_us_all": [t * 1e6 for t in t_pend],
+    }
+
+
+def bench_vector(n, rng):
+    native = DamperVectorEnv(num_envs=n, max_episode_steps=None)
+    sync = gym.vector.SyncVectorEnv([lambda: gym.make(ENV_ID, max_episode_steps=NO_LIMIT)] * n)
+    native.reset(seed=0)
+    sync.reset(seed=0)
+    n_steps = VEC_ENV_STEPS // n
+    actions = rng.uniform(-1, 1, (n_steps, n, 1)).astype(np.float32)
+    time_vector(native, actions[:20])
+    time_vector(sync, actions[:20])
+    r_nat, r_sync = [], []
+    for r in range(REPEATS):
+        if r % 2 == 0:
+            r_nat.append(time_vector(native, actions))
+            r_sync.append(time_vector(sync, actions))
+        else:
+            r_sync.append(time_vector(sync, actions))
+            r_nat.append(time_vector(native, actions))
+    native.close()
+    sync.close()
+    mn, ms = statistics.median(r_nat), statistics.median(r_sync)
+    return {
+        "num_envs": n,
+        "vector_steps_per_repeat": n_steps,
+        "repeats": REPEATS,
+        "native_env_steps_per_s": mn,
+        "sync_env_steps_per_s": ms,
+        "ratio_native_over_sync": mn / ms,
+        "native_all": r_nat,
+        "sync_all": r_sync,
+    }
+
+
+def main():
+    rng = np.random.default_rng(0)
+    load0 = os.getloadavg()
+    single = bench_single(rng)
+    vec = [bench_vector(n, rng) for n in VEC_SIZES]
+    load1 = os.getloadavg()
+
+    print(f"single-env step cost (gymnasium.make, median of {REPEATS} x {SINGLE_STEPS} steps)")
+    print(f"  {'env':<34}{'us/step':>10}")
+    print(f"  {ENV_ID:<34}{single['damper_us_per_step']:>10.1f}")
+    print(f"  {'Pendulum-v1':<34}{single['pendulum_us_per_step']:>10.1f}")
+    print(f"  ratio damper / pendulum: {single['ratio_damper_over_pendulum']:.2f}")
+    print()
+    print(f"vector throughput (env steps/s, median of {REPEATS} x {VEC_ENV_STEPS} env steps)")
+    print(f"  {'num_envs':>8}{'native':>14}{'SyncVectorEnv':>16}{'native/sync':>13}")
+    for v in vec:
+        print(f"  {v['num_envs']:>8}{v['native_env_steps_per_s']:>14,.0f}{v['sync_env_steps_per_s']:>16,.0f}"
+              f"{v['ratio_native_over_sync']:>13.1f}")
+    print()
+    print(f"load average before/after: {load0[0]:.2f} / {load1[0]:.2f} on {os.cpu_count()} CPUs")
+
+    res = {
+        "env_id": ENV_ID,
+        "damper_env_version": damper_env.__version__,
+        "gymnasium_version": gym.__version__,
+        "numpy_version": np.__version__,
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "cpu_count": os.cpu_count(),
+        "load_average_before_after": [load0[0], load1[0]],
+        "timestamp": time.strftime("%Y-%m-%dT%H:%M:%S"),
+        "single_env": single,
+        "vector_env": vec,
+    }
+    OUT.write_text(json.dumps(res, indent=2))
+    print(f"wrote {OUT}")
+
+
+if __name__ == "__main__":
+    main()

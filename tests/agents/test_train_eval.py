@@ -1,0 +1,104 @@
+"""Training and evaluation scripts: smoke tests plus invariants of their outputs."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+import evaluate  # noqa: E402
+import train  # noqa: E402
+
+FAST = ["--total-timesteps", "300", "--no-progress", "--eval-freq", "200", "--eval-episodes", "1",
+        "--checkpoint-freq", "200", "--env-kwargs", "warmup=0.05"]
+ALGO_FAST = {
+    "sac": ["--hyperparams", "learning_starts=100", "batch_size=32"],
+    "td3": ["--hyperparams", "learning_starts=100", "batch_size=32"],
+    "ppo": ["--n-envs", "2", "--hyperparams", "n_steps=64", "batch_size=32", "n_epochs=2"],
+}
+
+
+def _train(tmp_path, algo, seed=0):
+    return train.main(["--algo", algo, "--seed", str(seed), "--log-dir", str(tmp_path), *FAST, *ALGO_FAST[algo]])
+
+
+@pytest.mark.smoke
+@pytest.mark.parametrize("algo", ["sac", "td3", "ppo"])
+def test_each_algorithm_trains_300_steps_and_saves(tmp_path, algo):
+    run = _train(tmp_path, algo)
+    assert (run / "model.zip").is_file()
+    cfg = yaml.safe_load((run / "config.yml").read_text())
+    assert cfg["algo"] == algo and cfg["seed"] == 0 and cfg["timesteps_done"] >= 300
+    assert cfg["env_kwargs"] == {"warmup": 0.05}
+    assert any((run / "checkpoints").glob("*.zip"))
+    assert any((run / "tb").rglob("events.out.tfevents*"))
+    model, found_algo, _ = evaluate.load_model(run)
+    assert found_algo == algo
+    act, _ = model.predict(np.zeros((3, 7), np.float32), deterministic=True)
+    assert act.shape == (3, 1) and np.all(np.abs(act) <= 1.0)
+
+
+def test_seeded_run_is_reproducible(tmp_path):
+    import torch
+
+    a = evaluate.load_model(_train(tmp_path / "a", "sac", seed=3))[0]
+    b = evaluate.load_model(_train(tmp_path / "b", "sac", seed=3))[0]
+    c = evaluate.load_model(_train(tmp_path / "c", "sac", seed=4))[0]
+    pa, pb, pc = (dict(m.policy.state_dict()) for m in (a, b, c))
+    assert all(torch.equal(pa[k], pb[k]) for k in pa)
+    assert not all(torch.equal(pa[k], pc[k]) for k in pa)
+
+
+def test_bad_flags_are_rejected(tmp_path):
+    with pytest.raises(SystemExit, match="unknown hyperparameter 'nope'"):
+        train.main(["--algo", "sac", "--log-dir", str(tmp_path), "--hyperparams", "nope=1"])
+    with pytest.raises(SystemExit, match="damper_mass"):
+        train.main(["--algo", "sac", "--log-dir", str(tmp_path), "--env-kwargs", "damper_mass=-1"])
+    with pytest.raises(SystemExit, match="key=value"):
+        train.main(["--algo", "sac", "--log-dir", str(tmp_path), "--env-kwargs", "damper_mass"])
+
+
+def test_evaluate_quick_on_a_trained_model(tmp_path):
+    run = _train(tmp_path / "logs", "sac")
+    out = tmp_path / "results"
+    summary = evaluate.main(["--quick", "--models", str(run / "model.zip"), "--out", str(out)])
+    data = json.loads((out / "summary.json").read_text())
+    assert data == json.loads(json.dumps(summary, default=float))
+    rows = {r["name"]: r for r in data["controllers"]}
+    for key in ("passive_optimum", "scheduled_oracle", "lyapunov_switching", "homogeneous_friction",
+                "synchronous_modulation", "sac_seed0", "sac"):
+        assert key in rows
+    opt = rows["passive_optimum"]
+    passive = [r for n, r in rows.items() if n.startswith("passive_") and n != "passive_optimum"]
+    # the optimum is the lowest band peak of the sweep, and the percentages are relative to it
+    assert opt["band_peak_tip_amplitude_m"] == min(r["band_peak_tip_amplitude_m"] for r in passive)
+    assert opt["vs_passive_optimum_pct"] == 0.0
+    for r in data["controllers"]:
+        expect = 100.0 * (r["band_peak_tip_amplitude_m"] / opt["band_peak_tip_amplitude_m"] - 1.0)
+        assert math.isclose(r["vs_passive_optimum_pct"], expect, rel_tol=1e-12, abs_tol=1e-12)
+        assert 0.0 < r["band_peak_tip_amplitude_m"] < 0.05
+    for name in ("summary.csv", "frequency_response.csv", "frequency_response.png", "band_peaks.png",
+                 "time_histories.png", "hysteresis.png", "seed_figs16-19.png", "seed_figs20-21.png"):
+        assert (out / name).stat().st_size > 0, name
+
+
+@pytest.mark.slow
+def test_rl_zoo_trains_the_env(tmp_path):
+    pytest.importorskip("rl_zoo3")
+    import subprocess
+
+    cmd = [sys.executable, "-m", "rl_zoo3.train", "--algo", "sac", "--env", "damper_env/SemiActiveDamper-v0",
+           "--gym-packages", "damper_env", "-n", "300", "--conf-file", str(ROOT / "agents/hyperparams/sac.yml"),
+           "--hyperparams", "learning_starts:100", "n_envs:1", "-f", str(tmp_path), "--eval-freq", "-1",
+           "--env-kwargs", "warmup:0.05"]
+    res = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert list(tmp_path.rglob("*.zip")), "rl_zoo3 saved no model"
