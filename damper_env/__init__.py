@@ -6,7 +6,7 @@ Importing the package registers ``damper_env/SemiActiveDamper-v0``.
 from gymnasium.envs.registration import register, registry
 
 ENV_ID = "damper_env/SemiActiveDamper-v0"
-MAX_EPISODE_STEPS = 1000
+MAX_EPISODE_STEPS = 2000
 
 if ENV_ID not in registry:
     register(

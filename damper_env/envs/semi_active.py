@@ -310,7 +310,8 @@ class SemiActiveDamperEnv(gym.Env):
     ``P_cmd = (a + 1) / 2 * max_load`` N, with ``max_load`` = 23.7 kN (1.2 x the
     centrifugal load of a 0.5 kg damper at 3000 rpm), so ``a = -1`` releases the damper
     and a constant action reproduces any passive design of 0.1-0.5 kg
-    (``a = 2 m Omega^2 R / max_load - 1``). The achieved load follows the command through
+    (``a = 2 (m Omega^2 R - m g cos(gravity_angle)) / max_load - 1``, i.e.
+    ``env.unwrapped.sim.action_for_total_load(load)``). The achieved load follows the command through
     a first-order lag of 0.3 ms (about 530 Hz bandwidth). In ``"passive"`` mode the action
     is accepted and ignored. A NaN or infinite action raises ``ValueError``; finite actions
     outside [-1, 1] are clipped, as the actuator saturates.
@@ -354,10 +355,12 @@ class SemiActiveDamperEnv(gym.Env):
 
     ## Episode End
     No termination: the system has no failure state. Truncation after
-    ``max_episode_steps`` = 1000 control periods (1 s, 23 excitation cycles). From a
-    settled start and under a constant load the response is steady throughout; a change
-    of load settles within about 0.3 s (see the README for how this was measured).
-    A diverging simulation raises ``damper_env.physics.DivergenceError``.
+    ``max_episode_steps`` = 2000 control periods (2 s, 47 cycles at 23.5 Hz). Measured with
+    ``benchmarks/steady_state.py`` at resonance: from the settled start under a constant
+    load every cycle is within 1 % of the steady amplitude from the first cycle on; after
+    a step of the load to a 0.1 or 0.35 kg equivalent the response is within 1 % of its
+    new steady amplitude after 1.2 s and 0.8 s (from rest: 1.1 s), so the last 0.8 s of an
+    episode are steady. A diverging simulation raises ``damper_env.physics.DivergenceError``.
 
     ## Arguments
     ``gymnasium.make("damper_env/SemiActiveDamper-v0", **kwargs)`` with
@@ -449,7 +452,10 @@ class SemiActiveDamperEnv(gym.Env):
 
 
 def _check_action(action, n: int) -> np.ndarray:
-    a = np.asarray(action, dtype=np.float64).reshape(n, -1)
+    a = np.asarray(action, dtype=np.float64)
+    if a.size != n:
+        raise ValueError(f"action must have shape ({n}, 1) or ({n},); got shape {np.shape(action)}")
+    a = a.reshape(n, -1)
     if a.shape[1] != 1:
         raise ValueError(f"action must have shape ({n}, 1) or ({n},); got shape {np.shape(action)}")
     a = a[:, 0]

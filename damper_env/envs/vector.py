@@ -14,7 +14,7 @@ from .semi_active import DamperSim, _check_action, _obs_space, _reset_options, m
 
 __all__ = ["DamperVectorEnv", "SB3VecEnv", "DEFAULT_MAX_EPISODE_STEPS"]
 
-DEFAULT_MAX_EPISODE_STEPS = 1000
+DEFAULT_MAX_EPISODE_STEPS = 2000
 
 
 def _seeds(seed, n: int):
@@ -76,7 +76,8 @@ class DamperVectorEnv(VectorEnv):
         self._elapsed[i] = 0
 
     def reset(self, *, seed=None, options=None):
-        super().reset(seed=seed)
+        # Gymnasium's base class takes only an int; list seeds are handled per sub-env below
+        super().reset(seed=seed if isinstance(seed, (int, np.integer)) else None)
         for i, s in enumerate(_seeds(seed, self.num_envs)):
             self.reset_index(i, s, options)
         self._autoreset[:] = False

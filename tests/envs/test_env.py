@@ -77,21 +77,29 @@ def test_env_checkers_pass_without_warnings(kwargs):
 
 
 # ----------------------------------------------------------------------- registration
-def test_registration_and_truncation_at_1000_steps():
+def test_registration_and_truncation_at_the_time_limit():
+    """The time limit is ``damper_env.MAX_EPISODE_STEPS`` (1000 when these tests were
+    specified, 2000 since), registered on the spec, used by the vector env's default and
+    stated in the env's docstring; the episode truncates exactly there."""
+    from damper_env.envs.vector import DEFAULT_MAX_EPISODE_STEPS
+
+    t_max = damper_env.MAX_EPISODE_STEPS
     env = make()
     assert env.spec.id == ENV_ID
-    assert env.spec.max_episode_steps == damper_env.MAX_EPISODE_STEPS == 1000
+    assert env.spec.max_episode_steps == t_max
+    assert DEFAULT_MAX_EPISODE_STEPS == t_max
+    assert f"``max_episode_steps`` = {t_max} control periods" in " ".join(SemiActiveDamperEnv.__doc__.split())
     assert env.spec.vector_entry_point == "damper_env.envs.vector:DamperVectorEnv"
     assert isinstance(env.unwrapped, SemiActiveDamperEnv)
     env.reset(seed=0)
     a = np.zeros(1, np.float32)
-    for k in range(1, 1001):
+    for k in range(1, t_max + 1):
         _, _, term, trunc, info = env.step(a)
         assert not term
-        if k < 1000:
+        if k < t_max:
             assert not trunc, f"truncated early at step {k}"
     assert trunc
-    assert info["time"] == pytest.approx(1.0, rel=1e-9)  # 1000 control periods of 1 ms
+    assert info["time"] == pytest.approx(t_max * 1e-3, rel=1e-9)  # control periods of 1 ms
     env.close()
 
 
@@ -375,13 +383,29 @@ def test_reward_is_sum_of_terms(w):
         a = env.action_space.sample()
         _, r, _, _, info = env.step(a)
         assert r == info["reward_vibration"] + info["reward_effort"]
+        # vibration = -(A_L^2 + A_R^2) / 2 / (2 mm)^2, A^2 the squared instantaneous amplitude
         assert info["reward_vibration"] == pytest.approx(
-            -0.5 * info["mean_square_tip"].sum() / TIP_REF**2, rel=1e-12)
+            -0.5 * info["tip_amplitude_sq"].sum() / TIP_REF**2, rel=1e-12)
         assert info["reward_vibration"] < 0
         if prev is not None:
             assert info["reward_effort"] == pytest.approx(-w * (float(a[0]) - prev) ** 2, rel=1e-9, abs=1e-15)
         prev = float(a[0])
     assert type(r) is float
+
+
+def test_squared_amplitude_against_mean_square_tip():
+    """A^2 = x^2 + (xdot/omega)^2 >= x^2 pointwise, and for near-harmonic steady motion
+    the mean of x^2 over whole cycles is A^2 / 2 (20 cycles at 25 Hz here)."""
+    env = make(actuation="passive", excitation_frequency=25.0)
+    env.reset(seed=0)
+    ms, a2 = [], []
+    for _ in range(1000):
+        info = env.step(np.zeros(1, np.float32))[4]
+        assert np.all(info["tip_amplitude_sq"] >= info["mean_square_tip"])
+        ms.append(info["mean_square_tip"])
+        a2.append(info["tip_amplitude_sq"])
+    ratio = np.mean(ms[200:], axis=0) / np.mean(a2[200:], axis=0)
+    np.testing.assert_allclose(ratio, 0.5, rtol=0.03)
 
 
 def test_effort_is_zero_under_a_constant_action():
@@ -409,7 +433,8 @@ def test_info_keys_shapes_and_clock():
     for key in ("time", "radial_load", "actuator_command", "excitation_frequency",
                 "reward_vibration", "reward_effort"):
         assert isinstance(info[key], float), key
-    for key in ("tip_displacement", "tip_dynamic", "normal_force", "friction_force", "mean_square_tip"):
+    for key in ("tip_displacement", "tip_dynamic", "normal_force", "friction_force", "mean_square_tip",
+                "tip_amplitude_sq"):
         assert isinstance(info[key], np.ndarray) and info[key].shape == (2,), key
     e = info["energy"]
     assert set(e) == {"input", "friction", "material", "stored"}

@@ -44,7 +44,7 @@ def test_make_vec_uses_the_native_vector_env():
     assert venv.action_space.shape == (4, 1)
     assert venv.observation_space.shape == (4, 7)
     # the registered time limit reaches the native env
-    assert venv.unwrapped.max_episode_steps == 1000
+    assert venv.unwrapped.max_episode_steps == damper_env.MAX_EPISODE_STEPS
     venv2 = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point",
                          max_episode_steps=7, warmup=WARM)
     assert venv2.unwrapped.max_episode_steps == 7
@@ -181,9 +181,6 @@ def test_vector_env_bad_actions():
     np.testing.assert_array_equal(o1.step(a)[0], o2.step(a[:, None])[0])
 
 
-@pytest.mark.xfail(strict=True, raises=gym.error.Error,
-                   reason="library bug: DamperVectorEnv.reset passes a seed list to VectorEnv.reset "
-                          "(vector.py, reset: super().reset(seed=seed)), which accepts only int/None")
 def test_vector_env_accepts_a_list_of_seeds_like_sync_vector_env():
     venv = DamperVectorEnv(num_envs=3, warmup=WARM, max_episode_steps=T_MAX)
     ref = sync_env(3)
