@@ -87,8 +87,12 @@ def build_model_kwargs(algo: str, hp: dict, n_actions: int = 1) -> dict:
     return kw
 
 
-def make_envs(n_envs: int, seed: int, env_kwargs: dict, vec: str):
-    """Training VecEnv: the native batched adapter (default) or make_vec_env + Monitor."""
+def make_envs(n_envs: int, seed: int, env_kwargs: dict, vec: str, evaluation: bool = False):
+    """Training VecEnv: the native batched adapter (default) or make_vec_env + Monitor.
+
+    The evaluation env replays the same episodes at every evaluation, so that the
+    learning curve compares like with like.
+    """
     import damper_env  # noqa: F401  (registers the env)
 
     if vec == "native":
@@ -96,7 +100,7 @@ def make_envs(n_envs: int, seed: int, env_kwargs: dict, vec: str):
 
         from damper_env.envs.vector import SB3VecEnv
 
-        return SB3VecEnv(num_envs=n_envs, seed=seed, **env_kwargs), VecMonitor
+        return SB3VecEnv(num_envs=n_envs, seed=seed, reseed_on_reset=evaluation, **env_kwargs), VecMonitor
     from stable_baselines3.common.env_util import make_vec_env
 
     return make_vec_env(ENV_ID, n_envs=n_envs, seed=seed, env_kwargs=env_kwargs), None
@@ -151,7 +155,7 @@ def main(argv=None) -> Path:
         raise SystemExit(f"error: bad --env-kwargs: {err}") from None
     if monitor is not None:
         venv = monitor(venv, filename=str(run_dir / "monitor.csv"))
-    eval_env, eval_monitor = make_envs(2, args.seed + 10_000, env_kwargs, args.vec_env)
+    eval_env, eval_monitor = make_envs(2, args.seed + 10_000, env_kwargs, args.vec_env, evaluation=True)
     if eval_monitor is not None:
         eval_env = eval_monitor(eval_env)
 

@@ -151,13 +151,17 @@ class SB3VecEnv(_SB3VecEnv):
     SB3 does not consume a Gymnasium ``VectorEnv``; this adapter follows SB3's own
     conventions: a sub-env that ends is reset at once, its last observation goes into
     ``info["terminal_observation"]``, and ``info["TimeLimit.truncated"]`` marks a time-limit
-    end. Keyword arguments are those of ``DamperVectorEnv``.
+    end. ``reseed_on_reset=True`` reseeds with ``seed`` at every ``reset()`` so that an
+    evaluation env replays the same episodes. Other keyword arguments are those of
+    ``DamperVectorEnv``.
     """
 
-    def __init__(self, num_envs: int = 1, seed: int | None = None, **kwargs: Any):
+    def __init__(self, num_envs: int = 1, seed: int | None = None, reseed_on_reset: bool = False, **kwargs: Any):
         self.venv = DamperVectorEnv(num_envs=num_envs, **kwargs)
         super().__init__(num_envs, self.venv.single_observation_space, self.venv.single_action_space)
         self._seed = seed
+        # an evaluation env replays the same episodes (frequencies, phases) at every reset
+        self._fixed_seed = seed if reseed_on_reset else None
         self._actions = None
         self.render_mode = None
 
@@ -166,7 +170,7 @@ class SB3VecEnv(_SB3VecEnv):
         seeds = _seeds(self._seed, self.num_envs)
         for i, s in enumerate(seeds):
             self.venv.reset_index(i, s if s is not None else None)
-        self._seed = None  # seed once, as SB3's DummyVecEnv does
+        self._seed = self._fixed_seed  # seed once, as SB3's DummyVecEnv does, unless fixed
         self.reset_infos = [{} for _ in range(self.num_envs)]
         return self.venv.sim.observation()
 

@@ -44,7 +44,7 @@ def _face_forces(kn, kt, cn, ct, mu, st, p, sf, pd, sd, z):
     return nf, sg * mu * nf
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, fastmath=True)
 def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, states, pcmd, exc, msq, hist):
     """Advance every state ``n_sub`` substeps of ``h``. See ``advance``."""
     n_env = states.shape[0]
@@ -205,12 +205,10 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, state
                 qm = quads[lv, mode]
                 dm = 0.0
                 for i in range(nz):
-                    zi = zeta[i]
-                    if zi != 0.0:
-                        s = 0.5 * qm[i, i] * zi
-                        for j in range(i + 1, nz):
-                            s += qm[i, j] * zeta[j]
-                        dm += 2.0 * zi * s
+                    s = 0.0
+                    for j in range(nz):
+                        s += qm[i, j] * zeta[j]
+                    dm += zeta[i] * s
                 st[iwe] += w_ext
                 st[idm] += dm
                 for f in range(2):
