@@ -1,6 +1,7 @@
 """Evaluate trained agents against the passive optimum, the scheduled oracle and classical laws.
 
     python evaluate.py                      # newest trained models under logs/ vs all baselines
+                                            # (each run's final model and its best evaluated checkpoint)
     python evaluate.py --models logs/sac/*/model.zip --out results/
     python evaluate.py --quick              # small grid and short runs (smoke test)
 
@@ -57,7 +58,11 @@ def find_models(log_dir: Path) -> list[Path]:
         for r in runs:
             if _config_key(r.parent) == ref:
                 seeds[_seed(r.parent)] = r  # later runs of the same seed win
-        found += sorted(seeds.values())
+        for r in sorted(seeds.values()):
+            found.append(r)
+            best = r.parent / "best_model" / "best_model.zip"
+            if best.exists():
+                found.append(best)
     return found
 
 
@@ -84,7 +89,8 @@ def load_model(path: Path):
         path = path / "model.zip"
     if not path.exists():
         raise SystemExit(f"error: model {path} does not exist")
-    cfg = _load_config(path.parent)
+    run_dir = path.parent.parent if path.parent.name == "best_model" else path.parent
+    cfg = _load_config(run_dir)
     algo = cfg.get("algo") or next((a for a in ALGOS if a in str(path).lower()), None)
     if algo is None:
         raise SystemExit(f"error: cannot tell the algorithm of {path}; it needs a config.yml beside it")
@@ -145,12 +151,17 @@ def main(argv=None):
         model, algo, cfg = load_model(path)
         seed = cfg.get("seed")
         name = f"{algo}_seed{seed}" if seed is not None else f"{algo}_{path.parent.name}"
-        if path.name != "model.zip":
+        group = algo
+        if path.name == "best_model.zip":
+            name += "_best"
+            group = f"{algo}_best"
+        elif path.name != "model.zip":
             name += f"_{path.stem}"
+            group = f"{algo}_{path.stem}"
         env_kwargs = cfg.get("env_kwargs") or {}
         fr = evaluate_controller(PolicyController(model, name), freqs, in_band, settings, env_kwargs)
         fr.params = {"model": str(path), "algo": algo, "seed": seed}
-        agents.append((algo, fr))
+        agents.append((group, fr))
         bar.update(1)
     bar.close()
 
@@ -158,7 +169,8 @@ def main(argv=None):
     rows += [_row(fr, ref) for fr in sweep]
     rows.append(_row(oracle, ref))
     rows += [_row(fr, ref) for fr in laws.values()]
-    for algo in ALGOS:
+    groups = list(dict.fromkeys(a for a, _ in agents))
+    for algo in groups:
         frs = [fr for a, fr in agents if a == algo]
         if not frs:
             continue

@@ -9,8 +9,9 @@ Hyperparameters come from ``agents/hyperparams/{algo}.yml`` (rl-baselines3-zoo f
 ``{log-dir}/{algo}/SemiActiveDamper-v0_seed{seed}_{timestamp}/``:
 
     model.zip            the final model (also written on Ctrl-C)
+    best_model/          best_model.zip: the best periodic evaluation (8 fixed episodes); evaluate.py
+                         reports both
     config.yml           the exact configuration used (algo, seed, env kwargs, hyperparameters, versions)
-    best_model/          best model by the periodic evaluation (EvalCallback)
     checkpoints/         periodic checkpoints (CheckpointCallback)
     evaluations.npz      periodic evaluation results
     tb/                  TensorBoard logs (tensorboard --logdir logs)
@@ -54,7 +55,7 @@ def load_hyperparams(algo: str, overrides: dict) -> dict:
     if ENV_ID not in data:
         raise SystemExit(f"error: {path} has no entry for {ENV_ID}")
     hp = dict(data[ENV_ID])
-    unknown_ok = set(hp) | {"policy_kwargs", "n_timesteps", "n_envs", "noise_type", "noise_std"}
+    unknown_ok = set(hp) | {"policy_kwargs", "n_timesteps", "n_envs", "noise_type", "noise_std", "normalize"}
     for k in overrides:
         if k not in unknown_ok and not _is_algo_kwarg(algo, k):
             raise SystemExit(f"error: unknown hyperparameter {k!r} for {algo}")
@@ -79,7 +80,13 @@ def build_model_kwargs(algo: str, hp: dict, n_actions: int = 1) -> dict:
     """Turn zoo-style hyperparameters into SB3 constructor kwargs."""
     from stable_baselines3.common.noise import NormalActionNoise
 
-    kw = {k: v for k, v in hp.items() if k not in ("n_timesteps", "n_envs", "noise_type", "noise_std", "policy")}
+    kw = {k: v for k, v in hp.items()
+          if k not in ("n_timesteps", "n_envs", "noise_type", "noise_std", "policy", "normalize")}
+    for key in ("learning_rate", "clip_range"):
+        val = kw.get(key)
+        if isinstance(val, str) and val.startswith("lin_"):
+            start = float(val[4:])
+            kw[key] = lambda progress, start=start: progress * start  # zoo's linear schedule to 0
     if isinstance(kw.get("policy_kwargs"), str):
         kw["policy_kwargs"] = eval(kw["policy_kwargs"], {"dict": dict}, {})  # zoo stores it as a string
     if hp.get("noise_type") == "normal":
@@ -118,7 +125,7 @@ def main(argv=None) -> Path:
     ap.add_argument("--hyperparams", nargs="*", default=[], metavar="K=V")
     ap.add_argument("--device", default="cpu", help="torch device (default cpu: the nets are small)")
     ap.add_argument("--eval-freq", type=int, default=20000, help="timesteps between evaluations")
-    ap.add_argument("--eval-episodes", type=int, default=4)
+    ap.add_argument("--eval-episodes", type=int, default=8)
     ap.add_argument("--checkpoint-freq", type=int, default=50000, help="timesteps between checkpoints")
     ap.add_argument("--vec-env", choices=("native", "dummy"), default="native",
                     help="native: batched physics (SB3VecEnv); dummy: make_vec_env of single envs")
@@ -158,6 +165,14 @@ def main(argv=None) -> Path:
     eval_env, eval_monitor = make_envs(2, args.seed + 10_000, env_kwargs, args.vec_env, evaluation=True)
     if eval_monitor is not None:
         eval_env = eval_monitor(eval_env)
+    norm = hp.get("normalize")
+    if norm:
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        nkw = eval(norm, {}, {}) if isinstance(norm, str) else {}  # zoo stores it as a string
+        venv = VecNormalize(venv, **nkw)
+        eval_env = VecNormalize(eval_env, training=False, norm_reward=False,
+                                **{k: v for k, v in nkw.items() if k != "norm_reward"})
 
     import stable_baselines3
     import damper_env
@@ -200,6 +215,8 @@ def main(argv=None) -> Path:
         print("\ninterrupted: saving the model before exiting")
     wall = time.time() - t0
     model.save(run_dir / "model.zip")
+    if norm:
+        venv.save(str(run_dir / "vecnormalize.pkl"))
     config.update({"wall_time_s": round(wall, 1), "timesteps_done": int(model.num_timesteps),
                    "interrupted": interrupted})
     (run_dir / "config.yml").write_text(yaml.safe_dump(config, sort_keys=False))

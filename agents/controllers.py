@@ -1,9 +1,10 @@
 """Baseline controllers of the damper's radial load, batched over envs.
 
-A controller maps the batch of observations (n, 7) of ``SemiActiveDamperEnv`` to
+A controller maps the batch of observations (n, 8) of ``SemiActiveDamperEnv`` to
 actions (n,) in [-1, 1]. Observation columns: 0 platform relative displacement
 (/1e-4 m), 1 its velocity, 2-3 tip displacements (/2 mm), 4 achieved load
-(2 P / P_max - 1), 5-6 sin/cos of the excitation phase.
+(2 P / P_max - 1), 5-6 sin/cos of the excitation phase, 7 excitation frequency (band
+mapped to [-1, 1]).
 
 Passive designs are not controllers: they are the env with ``actuation="passive"`` and
 ``damper_mass=m`` (see ``agents.evaluation``).

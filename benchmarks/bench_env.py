@@ -13,6 +13,10 @@ machine load affects both alike; medians over the repeats):
   call, ``max_episode_steps=None``) vs ``gymnasium.vector.SyncVectorEnv`` of the same number
   of ``gymnasium.make`` single envs (``max_episode_steps`` = 10**9), at 16 and 64 envs;
   7 repeats, no resets in the timed loop.
+Two action sequences: ``random`` (uniform in [-1, 1] every step: a load jump of up to
+23 kN each millisecond, the worst case for the stick-slip solver, and what exploration
+starts with) and ``smooth`` (a 23.5 Hz sinusoidal load modulation like the tuned
+synchronous law and the trained agents).
 """
 
 from __future__ import annotations
@@ -58,14 +62,24 @@ def time_vector(env, actions) -> float:
     return actions.shape[0] * actions.shape[1] / dt
 
 
-def bench_single(rng):
+def _actions(kind, rng, n_steps, n_envs=None):
+    """(n_steps, [n_envs,] 1) float32 actions of the given kind."""
+    shape = (n_steps, 1) if n_envs is None else (n_steps, n_envs, 1)
+    if kind == "random":
+        return rng.uniform(-1, 1, shape).astype(np.float32)
+    t = np.arange(n_steps) * 1e-3
+    ph = rng.uniform(0, 2 * np.pi, 1 if n_envs is None else n_envs)
+    a = 0.3 * np.cos(2 * np.pi * 23.5 * t[:, None] + ph[None, :])
+    return a.reshape(shape).astype(np.float32)
+
+
+def bench_single(rng, kind="random"):
     ours = gym.make(ENV_ID)
     pend = gym.make("Pendulum-v1")
     ours.reset(seed=0)
     pend.reset(seed=0)
-    ours.action_space.seed(0)
     pend.action_space.seed(0)
-    a_ours = [ours.action_space.sample() for _ in range(SINGLE_STEPS)]
+    a_ours = list(_actions(kind, rng, SINGLE_STEPS))
     a_pend = [pend.action_space.sample() for _ in range(SINGLE_STEPS)]
     time_single(ours, a_ours[:200])  # warm up (JIT, caches)
     time_single(pend, a_pend[:200])
@@ -82,6 +96,7 @@ def bench_single(rng):
     pend.close()
     mo, mp = statistics.median(t_ours), statistics.median(t_pend)
     return {
+        "actions": kind,
         "steps_per_repeat": SINGLE_STEPS,
         "repeats": REPEATS,
         "damper_us_per_step": mo * 1e6,
@@ -92,13 +107,13 @@ def bench_single(rng):
     }
 
 
-def bench_vector(n, rng):
+def bench_vector(n, rng, kind="random"):
     native = DamperVectorEnv(num_envs=n, max_episode_steps=None)
     sync = gym.vector.SyncVectorEnv([lambda: gym.make(ENV_ID, max_episode_steps=NO_LIMIT)] * n)
     native.reset(seed=0)
     sync.reset(seed=0)
     n_steps = VEC_ENV_STEPS // n
-    actions = rng.uniform(-1, 1, (n_steps, n, 1)).astype(np.float32)
+    actions = _actions(kind, rng, n_steps, n)
     time_vector(native, actions[:20])
     time_vector(sync, actions[:20])
     r_nat, r_sync = [], []
@@ -113,6 +128,7 @@ def bench_vector(n, rng):
     sync.close()
     mn, ms = statistics.median(r_nat), statistics.median(r_sync)
     return {
+        "actions": kind,
         "num_envs": n,
         "vector_steps_per_repeat": n_steps,
         "repeats": REPEATS,
@@ -127,20 +143,20 @@ def bench_vector(n, rng):
 def main():
     rng = np.random.default_rng(0)
     load0 = os.getloadavg()
-    single = bench_single(rng)
-    vec = [bench_vector(n, rng) for n in VEC_SIZES]
+    singles = [bench_single(rng, k) for k in ("smooth", "random")]
+    vec = [bench_vector(n, rng, k) for k in ("smooth", "random") for n in VEC_SIZES]
     load1 = os.getloadavg()
 
     print(f"single-env step cost (gymnasium.make, median of {REPEATS} x {SINGLE_STEPS} steps)")
-    print(f"  {'env':<34}{'us/step':>10}")
-    print(f"  {ENV_ID:<34}{single['damper_us_per_step']:>10.1f}")
-    print(f"  {'Pendulum-v1':<34}{single['pendulum_us_per_step']:>10.1f}")
-    print(f"  ratio damper / pendulum: {single['ratio_damper_over_pendulum']:.2f}")
+    print(f"  {'actions':<8}{'damper us/step':>16}{'Pendulum us/step':>18}{'ratio':>8}")
+    for single in singles:
+        print(f"  {single['actions']:<8}{single['damper_us_per_step']:>16.1f}{single['pendulum_us_per_step']:>18.1f}"
+              f"{single['ratio_damper_over_pendulum']:>8.2f}")
     print()
     print(f"vector throughput (env steps/s, median of {REPEATS} x {VEC_ENV_STEPS} env steps)")
-    print(f"  {'num_envs':>8}{'native':>14}{'SyncVectorEnv':>16}{'native/sync':>13}")
+    print(f"  {'actions':<8}{'num_envs':>8}{'native':>14}{'SyncVectorEnv':>16}{'native/sync':>13}")
     for v in vec:
-        print(f"  {v['num_envs']:>8}{v['native_env_steps_per_s']:>14,.0f}{v['sync_env_steps_per_s']:>16,.0f}"
+        print(f"  {v['actions']:<8}{v['num_envs']:>8}{v['native_env_steps_per_s']:>14,.0f}{v['sync_env_steps_per_s']:>16,.0f}"
               f"{v['ratio_native_over_sync']:>13.1f}")
     print()
     print(f"load average before/after: {load0[0]:.2f} / {load1[0]:.2f} on {os.cpu_count()} CPUs")
@@ -155,7 +171,7 @@ def main():
         "cpu_count": os.cpu_count(),
         "load_average_before_after": [load0[0], load1[0]],
         "timestamp": time.strftime("%Y-%m-%dT%H:%M:%S"),
-        "single_env": single,
+        "single_env": singles,
         "vector_env": vec,
     }
     OUT.write_text(json.dumps(res, indent=2))

@@ -5,7 +5,7 @@ damper_env/SemiActiveDamper-v0:
   n_timesteps: 200000
   policy: 'MlpPolicy'
   n_envs: 4
-  learning_rate: !!float 1e-3
+  learning_rate: lin_1e-3
   buffer_size: 200000
   batch_size: 512
   learning_starts: 5000

@@ -161,9 +161,11 @@ class DamperSim:
         self.meas = np.zeros((n_env, len(core.MEAS_FIELDS)))
         mu = sc.damper.friction_coefficient
         # observation = meas[:, idx] * scale + offset
-        idx = [0, 1, 2, 3, 4, 5, 6]
-        scale = [1 / PLATFORM_REF, 1 / (PLATFORM_REF * OMEGA_REF), 1 / TIP_REF, 1 / TIP_REF, 2 / self.max_load, 1, 1]
-        off = [0, 0, 0, 0, -1, 0, 0]
+        lo, hi = cfg.frequency_band
+        idx = [0, 1, 2, 3, 4, 5, 6, 21]
+        scale = [1 / PLATFORM_REF, 1 / (PLATFORM_REF * OMEGA_REF), 1 / TIP_REF, 1 / TIP_REF, 2 / self.max_load, 1, 1,
+                 2 / (hi - lo)]
+        off = [0, 0, 0, 0, -1, 0, 0, -(hi + lo) / (hi - lo)]
         if cfg.privileged:
             idx += [7, 8, 9, 10, 11, 12]
             scale += [1 / self.max_load] * 2 + [1 / (mu * self.max_load)] * 2 + [1 / 3] * 2
@@ -272,20 +274,24 @@ class DamperSim:
 
 #: bound of the scaled vibration signals; a state beyond it is reported as a divergence
 OBS_BOUND = 1.0e4
+#: bound of the scaled excitation frequency (band mapped to [-1, 1])
+FREQ_BOUND = 50.0
 
 
 def _obs_space(privileged: bool) -> spaces.Box:
-    n = 7 + (6 if privileged else 0)
+    n = 8 + (6 if privileged else 0)
     low = np.full(n, -OBS_BOUND, dtype=np.float32)
     high = np.full(n, OBS_BOUND, dtype=np.float32)
     low[4:7] = -1.0
     high[4:7] = 1.0
+    low[7] = -FREQ_BOUND
+    high[7] = FREQ_BOUND
     if privileged:
-        low[7:] = -2.0
-        high[7:] = 2.0
-        low[7:9] = 0.0
-        low[11:] = 0.0
-        high[11:] = 1.0
+        low[8:] = -2.0
+        high[8:] = 2.0
+        low[8:10] = 0.0
+        low[12:] = 0.0
+        high[12:] = 1.0
     return spaces.Box(low, high, dtype=np.float32)
 
 
@@ -317,8 +323,9 @@ class SemiActiveDamperEnv(gym.Env):
     outside [-1, 1] are clipped, as the actuator saturates.
 
     ## Observation Space
-    ``Box(low, high, (7,), float32)`` (13 with ``privileged=True``), bounds +-1e4 on the
-    vibration signals and +-1 on the load and phase; signals a rig can measure:
+    ``Box(low, high, (8,), float32)`` (14 with ``privileged=True``), bounds +-1e4 on the
+    vibration signals, +-1 on the load and phase, +-50 on the frequency; signals a rig can
+    measure:
 
     | idx | signal | units / scaling |
     |-----|--------|-----------------|
@@ -329,6 +336,7 @@ class SemiActiveDamperEnv(gym.Env):
     | 4 | achieved total radial load on the damper | 2 P / max_load - 1 |
     | 5 | sin of the excitation phase (once-per-rev signal times engine order) | - |
     | 6 | cos of the excitation phase | - |
+    | 7 | excitation frequency (engine order times the tacho's rotor speed) | band mapped to [-1, 1] |
 
     Privileged extras (simulator internals): normal forces L/R / max_load, friction
     forces L/R / (mu max_load), face statuses L/R / 3 (0 open, 1 stick, 2-3 slip).

@@ -424,6 +424,7 @@ MEAS_FIELDS = (
     "time",  # s
     "tip_left",  # m, absolute
     "tip_right",  # m
+    "excitation_frequency",  # Hz
 )
 
 
@@ -481,6 +482,7 @@ def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc
         out[e, 18] = st[it]
         out[e, 19] = st[itl]
         out[e, 20] = st[itr]
+        out[e, 21] = exc[e, 0] / (2.0 * math.pi)
         for k in range(oidx.shape[0]):
             obs[e, k] = out[e, oidx[k]] * oscale[k] + ooff[k]
 

@@ -42,7 +42,7 @@ def test_each_algorithm_trains_300_steps_and_saves(tmp_path, algo):
     assert any((run / "tb").rglob("events.out.tfevents*"))
     model, found_algo, _ = evaluate.load_model(run)
     assert found_algo == algo
-    act, _ = model.predict(np.zeros((3, 7), np.float32), deterministic=True)
+    act, _ = model.predict(np.zeros((3, 8), np.float32), deterministic=True)
     assert act.shape == (3, 1) and np.all(np.abs(act) <= 1.0)
 
 

@@ -273,7 +273,7 @@ def test_obs_is_float32_and_in_space_under_extreme_actions():
     acts = np.concatenate([np.tile([-1.0, 1.0], 50), rng.uniform(-1, 1, 100), rng.uniform(-5, 5, 100)])
     for a in acts:
         obs = env.step(np.array([a], np.float32))[0]
-        assert obs.dtype == np.float32 and obs.shape == (7,)
+        assert obs.dtype == np.float32 and obs.shape == (8,)
         assert space.contains(obs), obs
 
 

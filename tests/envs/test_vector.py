@@ -42,7 +42,7 @@ def test_make_vec_uses_the_native_vector_env():
     assert venv.metadata["autoreset_mode"] is AutoresetMode.NEXT_STEP
     assert venv.single_action_space == gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
     assert venv.action_space.shape == (4, 1)
-    assert venv.observation_space.shape == (4, 7)
+    assert venv.observation_space.shape == (4, 8)
     # the registered time limit reaches the native env
     assert venv.unwrapped.max_episode_steps == damper_env.MAX_EPISODE_STEPS
     venv2 = gym.make_vec(ENV_ID, num_envs=2, vectorization_mode="vector_entry_point",
