@@ -1,14 +1,14 @@
-# rl-baselines3-zoo format. Sized for the default budget: 200k steps, about 10 minutes of
+# rl-baselines3-zoo format. Sized for the default budget: 400k steps, about 10-12 minutes of
 # wall time on a 2-core CPU with torch.set_num_threads(1).
 # gSDE (use_sde) explores with noise that is smooth in time: white action noise on the
 # radial load is itself a broadband force on the platforms (the wedge) and made training
 # unstable. The learning rate decays linearly to 0 (zoo's "lin_" schedule).
 damper_env/SemiActiveDamper-v0:
-  n_timesteps: 200000
+  n_timesteps: 400000
   policy: 'MlpPolicy'
   n_envs: 4
   learning_rate: lin_1e-3
-  buffer_size: 200000
+  buffer_size: 400000
   batch_size: 512
   learning_starts: 5000
   gamma: 0.99
