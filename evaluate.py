@@ -105,6 +105,8 @@ def _row(fr, ref_peak, **extra):
         "vs_passive_optimum_pct": 100.0 * (fr.band_peak / ref_peak - 1.0),
         "band_peak_root_stress_pa": fr.band_peak_stress,
         "peak_frequency_hz": fr.peak_frequency,
+        "actuator_work_per_cycle_at_peak_j": float(fr.actuator_work_per_cycle[fr.peak_index]),
+        "friction_energy_per_cycle_at_peak_j": float(fr.friction_energy_per_cycle[fr.peak_index].sum()),
         **extra,
         "params": fr.params,
     }
@@ -198,7 +200,8 @@ def main(argv=None):
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=float))
     keys = ["name", "band_peak_tip_amplitude_m", "vs_passive_optimum_pct", "band_peak_root_stress_pa",
-            "peak_frequency_hz", "band_peak_std_m", "n_models"]
+            "peak_frequency_hz", "actuator_work_per_cycle_at_peak_j", "friction_energy_per_cycle_at_peak_j",
+            "band_peak_std_m", "n_models"]
     with open(out / "summary.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
@@ -232,17 +235,22 @@ def main(argv=None):
 
 
 def markdown_table(rows) -> str:
-    lines = ["| controller | band-peak tip amplitude (mm) | vs passive optimum | root stress (MPa) | peak at (Hz) |",
-             "|---|---|---|---|---|"]
+    lines = ["| controller | band-peak tip amplitude (mm) | vs passive optimum | root stress (MPa) | peak at (Hz) "
+             "| friction / actuator work per cycle at the peak (mJ) |",
+             "|---|---|---|---|---|---|"]
     for r in rows:
         amp = f"{r['band_peak_tip_amplitude_m'] * 1e3:.3f}"
         pct = f"{r['vs_passive_optimum_pct']:+.1f} %"
         if r.get("n_models", 0) > 1:
             amp += f" ± {r['band_peak_std_m'] * 1e3:.3f}"
             pct += f" ± {r['vs_passive_optimum_pct_std']:.1f}"
-        lines.append(f"| {r['name']} | {amp} | {pct} | {r['band_peak_root_stress_pa'] / 1e6:.1f} | "
-                     f"{r['peak_frequency_hz']:.2f} |" if "peak_frequency_hz" in r else
-                     f"| {r['name']} | {amp} | {pct} | {r['band_peak_root_stress_pa'] / 1e6:.1f} | - |")
+        if "peak_frequency_hz" in r:
+            work = (f"{r['friction_energy_per_cycle_at_peak_j'] * 1e3:.0f} / "
+                    f"{r['actuator_work_per_cycle_at_peak_j'] * 1e3:+.0f}")
+            lines.append(f"| {r['name']} | {amp} | {pct} | {r['band_peak_root_stress_pa'] / 1e6:.1f} | "
+                         f"{r['peak_frequency_hz']:.2f} | {work} |")
+        else:
+            lines.append(f"| {r['name']} | {amp} | {pct} | {r['band_peak_root_stress_pa'] / 1e6:.1f} | - | - |")
     return "\n".join(lines)
 
 

@@ -77,6 +77,7 @@ class FrequencyResponse:
     root_stress: np.ndarray  # Pa, amplitude, larger blade
     friction_energy_per_cycle: np.ndarray  # (n, 2) J per cycle, left / right face
     friction_force_amplitude: np.ndarray  # (n, 2) N, largest |T| over the window
+    actuator_work_per_cycle: np.ndarray  # (n,) J per cycle done by the actuator's load on the system
     mean_radial_load: np.ndarray  # N
     params: dict = dataclasses.field(default_factory=dict)
 
@@ -87,6 +88,10 @@ class FrequencyResponse:
     @property
     def band_peak_stress(self) -> float:
         return float(self.root_stress[self.in_band].max())
+
+    @property
+    def peak_index(self) -> int:
+        return int(np.argmax(np.where(self.in_band, self.tip_amplitude, -np.inf)))
 
     @property
     def peak_frequency(self) -> float:
@@ -139,6 +144,7 @@ def run_frequency_response(venv: DamperVectorEnv, freqs, policy, settings: EvalS
         obs, _, _, _, info = venv.step(act)
         if k == n_steps - n_win:
             e0 = info["energy"]["friction"].copy()
+            w0 = info["actuator_work"].copy()
         if k >= n_steps - n_win:
             tip = info["tip_dynamic"]
             lo = np.minimum(lo, tip)
@@ -172,6 +178,7 @@ def run_frequency_response(venv: DamperVectorEnv, freqs, policy, settings: EvalS
         root_stress=stress.max(1),
         friction_energy_per_cycle=(info["energy"]["friction"] - e0) / cycles[:, None],
         friction_force_amplitude=tmax,
+        actuator_work_per_cycle=(info["actuator_work"] - w0) / cycles,
         mean_radial_load=load_sum / n_win,
         params=params or {},
     )
@@ -239,6 +246,7 @@ def scheduled_oracle(freqs, in_band, settings: EvalSettings, loads=None, env_kwa
         root_stress=pick("root_stress"),
         friction_energy_per_cycle=pick("friction_energy_per_cycle"),
         friction_force_amplitude=pick("friction_force_amplitude"),
+        actuator_work_per_cycle=pick("actuator_work_per_cycle"),
         mean_radial_load=np.asarray(loads)[best],
         params={"best_load_N": np.asarray(loads)[best].tolist()},
     )

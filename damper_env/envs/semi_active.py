@@ -206,6 +206,7 @@ class DamperSim:
         self.exc[i, 3] += 2 * np.pi * frequency * t_warm
         self.states[i, lay.time] = 0.0
         self.states[i, lay.w_ext : lay.d_fric + 2] = 0.0
+        self.states[i, lay.w_act] = 0.0
         self.states[i, lay.unsettled] = 0.0
         self.states[i, lay.stored_ref] = core._stored_energy(self.model, self.states[i : i + 1])[0]
         core.measure(self.model, self.states, self.statics, self.exc, self.meas, self._obs_map, self.obs)
@@ -252,6 +253,7 @@ class DamperSim:
             "radial_load": float(m[4]),
             "actuator_command": float(self.command[i] + self.f_c),
             "excitation_frequency": float(self.frequency[i]),
+            "actuator_work": float(m[22]),
             "mean_square_tip": self.msq[i, :2].copy(),
             "tip_amplitude_sq": self.msq[i, 2:].copy(),
             "energy": {

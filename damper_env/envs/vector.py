@@ -119,6 +119,7 @@ class DamperVectorEnv(VectorEnv):
             "radial_load": m[:, 4].copy(),
             "actuator_command": self.sim.command + self.sim.f_c,
             "excitation_frequency": self.sim.frequency.copy(),
+            "actuator_work": m[:, 22].copy(),
             "mean_square_tip": msq[:, :2].copy(),
             "tip_amplitude_sq": msq[:, 2:].copy(),
             "energy": {

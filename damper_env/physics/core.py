@@ -59,6 +59,7 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, state
     idf = nx + 5
     ist = nx + 7
     ius = nx + 9
+    iwa = nx + 11
     zeta = np.zeros(nz)
     xnew = np.zeros(nx)
     g = np.zeros(4)
@@ -200,8 +201,8 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, state
                         s += rm[q, j] * zeta[j]
                     rr[q] = s
                 p0 = st[2 * n]
-                w_ext = fl0 * rr[0] + fr0 * rr[1] + rl * rr[2] + rrt * rr[3]
-                w_ext += pc * rr[4] + (p0 - pc) * rr[5] + rr[6]
+                w_act = pc * rr[4] + (p0 - pc) * rr[5]
+                w_ext = fl0 * rr[0] + fr0 * rr[1] + rl * rr[2] + rrt * rr[3] + w_act + rr[6]
                 qm = quads[lv, mode]
                 dm = 0.0
                 for i in range(nz):
@@ -210,6 +211,7 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, state
                         s += qm[i, j] * zeta[j]
                     dm += zeta[i] * s
                 st[iwe] += w_ext
+                st[iwa] += w_act
                 st[idm] += dm
                 for f in range(2):
                     kt = kc[2 * f + 1]
@@ -425,6 +427,7 @@ MEAS_FIELDS = (
     "tip_left",  # m, absolute
     "tip_right",  # m
     "excitation_frequency",  # Hz
+    "energy_actuator",  # J since reset: work of the actuator's load (part of energy_input)
 )
 
 
@@ -483,6 +486,7 @@ def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc
         out[e, 19] = st[itl]
         out[e, 20] = st[itr]
         out[e, 21] = exc[e, 0] / (2.0 * math.pi)
+        out[e, 22] = st[nx + 11]
         for k in range(oidx.shape[0]):
             obs[e, k] = out[e, oidx[k]] * oscale[k] + ooff[k]
 

@@ -69,7 +69,8 @@ class Layout:
     sliders z_L, z_R (m), time (s), cumulative input work W_ext, material dissipation,
     friction dissipation left and right (J), the face statuses (0 open, 1 stick,
     2 slip+, 3 slip-), the count of substeps whose state combination did not settle,
-    and the stored energy at reset (J).
+    the stored energy at reset (J), and the work of the actuator's load since reset (J, part of
+    the input work).
     """
 
     n: int
@@ -111,8 +112,12 @@ class Layout:
         return self.nx + 10
 
     @property
-    def size(self):
+    def w_act(self):
         return self.nx + 11
+
+    @property
+    def size(self):
+        return self.nx + 12
 
 
 @dataclass(frozen=True, eq=False)

@@ -516,3 +516,25 @@ def test_human_render_runs_with_agg(monkeypatch):
         assert env.render() is None
     env.close()
     assert env.unwrapped._renderer is None
+
+
+def test_actuator_work_is_zero_for_passive_and_for_a_constant_load_over_whole_cycles():
+    """Invariants of the actuator's work: none without an actuator; a constant force does
+    no net work over whole cycles of periodic (steady) motion, while a modulated load can."""
+    import damper_env  # noqa: F401
+
+    env = gym.make("damper_env/SemiActiveDamper-v0", actuation="passive", excitation_frequency=25.0)
+    env.reset(seed=0)
+    for _ in range(50):
+        _, _, _, _, info = env.step(np.array([0.7], np.float32))
+    assert info["actuator_work"] == 0.0
+    env = gym.make("damper_env/SemiActiveDamper-v0", excitation_frequency=25.0)
+    env.reset(seed=0)
+    a = np.array([env.unwrapped.sim.action_for_total_load(9000.0)], np.float32)
+    for _ in range(1000):  # let the new constant load settle
+        env.step(a)
+    _, _, _, _, info = env.step(a)
+    w0, e0 = info["actuator_work"], info["energy"]["input"]
+    for _ in range(40 * 20):  # 20 cycles at 25 Hz
+        _, _, _, _, info = env.step(a)
+    assert abs(info["actuator_work"] - w0) < 1e-3 * (info["energy"]["input"] - e0)
