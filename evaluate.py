@@ -34,7 +34,6 @@ from agents.evaluation import (
     PASSIVE_MASSES,
     EvalSettings,
     evaluate_controller,
-    evaluate_passive,
     frequency_grid,
     passive_sweep,
     scheduled_oracle,

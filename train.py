@@ -175,6 +175,7 @@ def main(argv=None) -> Path:
                                 **{k: v for k, v in nkw.items() if k != "norm_reward"})
 
     import stable_baselines3
+
     import damper_env
 
     cls = _algo_class(args.algo)

@@ -43,7 +43,7 @@ from damper_env.physics import model as model_mod
 
 OUT = pathlib.Path(__file__).with_name("results_physics.json")
 SUBSTEP = inspect.signature(build_model).parameters["substep"].default
-IVP_CAP = 90.0  # wall seconds allowed to one solve_ivp run before it is stopped and scaled
+IVP_CAP = 150.0  # wall seconds allowed to one solve_ivp run before it is stopped and scaled
 
 
 class _Timeout(Exception):
@@ -172,8 +172,10 @@ def main():
     t_eval = t_ours
     ivp = []
     best = None
-    for method in ("LSODA", "BDF", "Radau"):
-        for rtol in (1e-3, 1e-4, 1e-5, 1e-6):
+    # tolerance ladders: measured earlier, BDF and Radau stay at 5-10 % error down to
+    # rtol 1e-5 (the friction discontinuities) and time out below; LSODA converges
+    for method, rtols in (("LSODA", (1e-3, 3e-4, 1e-4)), ("BDF", (1e-5,)), ("Radau", (1e-5,))):
+        for rtol in rtols:
             t0 = time.perf_counter()
             rhs.deadline[0] = t0 + IVP_CAP
             try:

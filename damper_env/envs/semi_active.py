@@ -219,7 +219,7 @@ class DamperSim:
         static position under the current load).
         """
         if self.semi_active:
-            self.command = 0.5 * (actions + 1.0) * self.max_load - self.f_c
+            self.command = self.command_from_action(actions)
         core.step_and_measure(self.model, self.states, self.command, self.exc, self.cfg.substeps, self.msq,
                               self._tip_ref, self.statics, self.meas, self._obs_map, self.obs)
         return self.msq
@@ -400,7 +400,6 @@ class SemiActiveDamperEnv(gym.Env):
         self.observation_space = _obs_space(self.cfg.privileged)
         self.frequency_band = self.cfg.frequency_band
         self._renderer = None
-        self._needs_reset = True
         self._a = np.zeros(1)
 
     @property
@@ -412,7 +411,6 @@ class SemiActiveDamperEnv(gym.Env):
         freq, start = _reset_options(self.cfg, options, self.np_random)
         phase0 = float(self.np_random.uniform(0.0, 2 * np.pi))
         self.sim.reset_index(0, freq, phase0, start)
-        self._needs_reset = False
         obs = self.sim.observation()[0]
         info = self.sim.info(0, {"reward_vibration": 0.0, "reward_effort": 0.0})
         if self.render_mode == "human":

@@ -379,7 +379,7 @@ def test_reward_is_sum_of_terms(w):
     env.reset(seed=3)
     env.action_space.seed(3)
     prev = None
-    for k in range(100):
+    for _k in range(100):
         a = env.action_space.sample()
         _, r, _, _, info = env.step(a)
         assert r == info["reward_vibration"] + info["reward_effort"]
