@@ -97,13 +97,16 @@ def load_model(path: Path):
     return cls.load(str(path), device="cpu"), algo, cfg
 
 
-def _row(fr, ref_peak, **extra):
+def _row(fr, ref_peak, ref_ms=None, **extra):
+    ms = float(np.mean(fr.tip_amplitude[fr.in_band] ** 2))
     return {
         "name": fr.name,
         "band_peak_tip_amplitude_m": fr.band_peak,
         "vs_passive_optimum_pct": 100.0 * (fr.band_peak / ref_peak - 1.0),
         "band_peak_root_stress_pa": fr.band_peak_stress,
         "peak_frequency_hz": fr.peak_frequency,
+        "band_rms_tip_amplitude_m": ms**0.5,
+        "band_mean_square_vs_passive_optimum_pct": None if ref_ms is None else 100.0 * (ms / ref_ms - 1.0),
         "actuator_work_per_cycle_at_peak_j": float(fr.actuator_work_per_cycle[fr.peak_index]),
         "friction_energy_per_cycle_at_peak_j": float(fr.friction_energy_per_cycle[fr.peak_index].sum()),
         **extra,
@@ -166,18 +169,20 @@ def main(argv=None):
         bar.update(1)
     bar.close()
 
-    rows = [_row(best, ref, damper_mass_kg=best.params["damper_mass_kg"]) | {"name": "passive_optimum"}]
-    rows += [_row(fr, ref) for fr in sweep]
-    rows.append(_row(oracle, ref))
-    rows += [_row(fr, ref) for fr in laws.values()]
+    ref_ms = float(np.mean(best.tip_amplitude[best.in_band] ** 2))
+    rows = [_row(best, ref, ref_ms, damper_mass_kg=best.params["damper_mass_kg"]) | {"name": "passive_optimum"}]
+    rows += [_row(fr, ref, ref_ms) for fr in sweep]
+    rows.append(_row(oracle, ref, ref_ms))
+    rows += [_row(fr, ref, ref_ms) for fr in laws.values()]
     groups = list(dict.fromkeys(a for a, _ in agents))
     for algo in groups:
         frs = [fr for a, fr in agents if a == algo]
         if not frs:
             continue
         peaks = np.array([fr.band_peak for fr in frs])
-        rows += [_row(fr, ref) for fr in frs]
+        rows += [_row(fr, ref, ref_ms) for fr in frs]
         mean = float(peaks.mean())
+        ms_pct = np.array([100.0 * (np.mean(fr.tip_amplitude[fr.in_band] ** 2) / ref_ms - 1.0) for fr in frs])
         rows.append({
             "name": algo,
             "band_peak_tip_amplitude_m": mean,
@@ -187,6 +192,8 @@ def main(argv=None):
             "band_peak_min_m": float(peaks.min()),
             "band_peak_max_m": float(peaks.max()),
             "n_models": len(frs),
+            "band_mean_square_vs_passive_optimum_pct": float(ms_pct.mean()),
+            "band_mean_square_vs_passive_optimum_pct_std": float(ms_pct.std(ddof=1)) if len(frs) > 1 else 0.0,
             "band_peak_root_stress_pa": float(np.mean([fr.band_peak_stress for fr in frs])),
             "params": {"models": [fr.params["model"] for fr in frs]},
         })
@@ -199,7 +206,8 @@ def main(argv=None):
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=float))
     keys = ["name", "band_peak_tip_amplitude_m", "vs_passive_optimum_pct", "band_peak_root_stress_pa",
-            "peak_frequency_hz", "actuator_work_per_cycle_at_peak_j", "friction_energy_per_cycle_at_peak_j",
+            "peak_frequency_hz", "band_rms_tip_amplitude_m", "band_mean_square_vs_passive_optimum_pct",
+            "actuator_work_per_cycle_at_peak_j", "friction_energy_per_cycle_at_peak_j",
             "band_peak_std_m", "n_models"]
     with open(out / "summary.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
@@ -234,22 +242,25 @@ def main(argv=None):
 
 
 def markdown_table(rows) -> str:
-    lines = ["| controller | band-peak tip amplitude (mm) | vs passive optimum | root stress (MPa) | peak at (Hz) "
-             "| friction / actuator work per cycle at the peak (mJ) |",
-             "|---|---|---|---|---|---|"]
+    lines = ["| controller | band-peak tip amplitude (mm) | vs passive optimum | band mean square vs passive optimum "
+             "| root stress (MPa) | peak at (Hz) | friction / actuator work per cycle at the peak (mJ) |",
+             "|---|---|---|---|---|---|---|"]
     for r in rows:
         amp = f"{r['band_peak_tip_amplitude_m'] * 1e3:.3f}"
         pct = f"{r['vs_passive_optimum_pct']:+.1f} %"
+        msp = r.get("band_mean_square_vs_passive_optimum_pct")
+        ms = "-" if msp is None else f"{msp:+.1f} %"
         if r.get("n_models", 0) > 1:
             amp += f" ± {r['band_peak_std_m'] * 1e3:.3f}"
             pct += f" ± {r['vs_passive_optimum_pct_std']:.1f}"
+            ms += f" ± {r['band_mean_square_vs_passive_optimum_pct_std']:.1f}"
         if "peak_frequency_hz" in r:
             work = (f"{r['friction_energy_per_cycle_at_peak_j'] * 1e3:.0f} / "
                     f"{r['actuator_work_per_cycle_at_peak_j'] * 1e3:+.0f}")
-            lines.append(f"| {r['name']} | {amp} | {pct} | {r['band_peak_root_stress_pa'] / 1e6:.1f} | "
+            lines.append(f"| {r['name']} | {amp} | {pct} | {ms} | {r['band_peak_root_stress_pa'] / 1e6:.1f} | "
                          f"{r['peak_frequency_hz']:.2f} | {work} |")
         else:
-            lines.append(f"| {r['name']} | {amp} | {pct} | {r['band_peak_root_stress_pa'] / 1e6:.1f} | - | - |")
+            lines.append(f"| {r['name']} | {amp} | {pct} | {ms} | {r['band_peak_root_stress_pa'] / 1e6:.1f} | - | - |")
     return "\n".join(lines)
 
 
