@@ -16,8 +16,9 @@ gaps are linear in q:
 
     g = G q = (p_L, s_L, p_R, s_R),  p = (d - x_c) . n (penetration),  s = (d - x_c) . t
 
-with d = (u_d, v_d). The contact forces are N = k_n max(p, 0) and T = k_t (s - z), with
-z the Coulomb slider of a Jenkins element, |T| <= mu N.
+with d = (u_d, v_d). The contact forces are N = k_n p + c_n pdot on a closed face (0 when
+open) and T = k_t (s - z) + c_t sdot while stuck, T = +-mu N while slipping, with z the
+Coulomb slider of a Jenkins element.
 
 Step scheme (chosen by measurement; see the README's physics section).
 Within one substep each face is in one of four states, open, stick, slip+ or slip-, and
@@ -30,13 +31,22 @@ loads with their first-order-hold increments), so the blades' high modes and the
 damper-on-contact mode are stable and exact at any step. A substep is taken in the
 combination of the previous one; if the end state violates it (a face opens, closes,
 exceeds mu N, or its slider reverses) the substep is retaken from the start in the
-combination the end state indicates, until it is consistent. Stick-slip transitions
-are thus resolved to one substep (first order in time), everything else is exact.
+combination the end state indicates, until it is consistent. When the combination
+changes within a substep, the substep is halved (up to ``LEVELS`` = 3 times) so that the
+transition is located to 1/8 of it; a face that still cycles between stick and slip in
+the finest piece is taken as stuck for that piece. Contact dashpots (c = 2 zeta_c
+sqrt(k m)) act in the closed normal and stuck tangential directions and suppress the
+friction-induced flutter of the point-mass damper. Stick-slip transitions are thus
+resolved to 1/8 of a substep (first order in time); everything else is exact up to the
+first-order hold of the blade loads.
 
-Implicit Newmark with the contact forces as first-order-hold inputs was tried first
-and rejected: with the stiff damper-on-contact mode (omega h >> 1) it went unstable at
-stick-slip transitions. Fixed-step RK4 on the same equations needs a step below the
-stability limit of that mode (see ``benchmarks/bench_physics.py``).
+Tried first and rejected: the exact linear structure with *stuck, closed* contact
+springs and the nonlinearity as four correction forces held first-order over the
+substep, solved with the 4x4 step compliance of the gaps (a Schur complement). The
+corrections must cancel a stiff spring whose fast response (omega h of about 11) a
+first-order hold cannot represent, and the scheme went unstable at stick-slip
+transitions. Fixed-step RK4 on the same equations needs a 1.7 us step, the stability
+limit of the strongly damped high blade modes (see ``benchmarks/bench_physics.py``).
 
 Energy ledger. Over each substep the work of the excitation and of the radial loads
 are exact linear functionals of the augmented start state (integrals of the matrix
