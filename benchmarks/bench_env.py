@@ -62,6 +62,19 @@ def time_vector(env, actions) -> float:
     return actions.shape[0] * actions.shape[1] / dt
 
 
+def interleaved(run_a, run_b, repeats=REPEATS):
+    """Run two timings ``repeats`` times, alternating which goes first; (results_a, results_b)."""
+    ra, rb = [], []
+    for r in range(repeats):
+        if r % 2 == 0:
+            ra.append(run_a())
+            rb.append(run_b())
+        else:
+            rb.append(run_b())
+            ra.append(run_a())
+    return ra, rb
+
+
 def _actions(kind, rng, n_steps, n_envs=None):
     """(n_steps, [n_envs,] 1) float32 actions of the given kind."""
     shape = (n_steps, 1) if n_envs is None else (n_steps, n_envs, 1)
@@ -83,15 +96,7 @@ def bench_single(rng, kind="random"):
     a_pend = [pend.action_space.sample() for _ in range(SINGLE_STEPS)]
     time_single(ours, a_ours[:200])  # warm up (JIT, caches)
     time_single(pend, a_pend[:200])
-    t_ours, t_pend = [], []
-    for r in range(REPEATS):
-        # alternate the order too, so neither env always runs first
-        if r % 2 == 0:
-            t_ours.append(time_single(ours, a_ours))
-            t_pend.append(time_single(pend, a_pend))
-        else:
-            t_pend.append(time_single(pend, a_pend))
-            t_ours.append(time_single(ours, a_ours))
+    t_ours, t_pend = interleaved(lambda: time_single(ours, a_ours), lambda: time_single(pend, a_pend))
     ours.close()
     pend.close()
     mo, mp = statistics.median(t_ours), statistics.median(t_pend)
@@ -116,14 +121,7 @@ def bench_vector(n, rng, kind="random"):
     actions = _actions(kind, rng, n_steps, n)
     time_vector(native, actions[:20])
     time_vector(sync, actions[:20])
-    r_nat, r_sync = [], []
-    for r in range(REPEATS):
-        if r % 2 == 0:
-            r_nat.append(time_vector(native, actions))
-            r_sync.append(time_vector(sync, actions))
-        else:
-            r_sync.append(time_vector(sync, actions))
-            r_nat.append(time_vector(native, actions))
+    r_nat, r_sync = interleaved(lambda: time_vector(native, actions), lambda: time_vector(sync, actions))
     native.close()
     sync.close()
     mn, ms = statistics.median(r_nat), statistics.median(r_sync)
