@@ -371,37 +371,12 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
     )
     if not msq.max() < sc.beam.length**2:  # also catches NaN
         bad = np.flatnonzero(~np.isfinite(msq).all(1) | (msq > sc.beam.length**2).any(1))
-        raise DivergenceError(
-            f"simulation diverged in env(s) {bad.tolist()}: tip displacement is non-finite "
-            f"or exceeds the blade length (substep={model.substep} s)"
-        )
+        raise _divergence(model, f" in env(s) {bad.tolist()}")
     return msq, (hist if history else None)
 
 
 _ZERO4 = np.zeros(4)
 
-
-def advance_lean(model: DamperModel, states, command, exc, n_sub: int, msq, tip_ref):
-    """``advance`` without argument conversion, for the env's hot path.
-
-    ``command`` (n_env,) float64 and ``exc`` (n_env, 4) float64 must be contiguous; the
-    tip measures (see ``advance``) are written into ``msq`` (n_env, 4). Raises ``DivergenceError``.
-    """
-    sc = model.scenario
-    _advance(
-        model.phi, model.gap_matrix, model.work_rows, model.dissipation_forms,
-        model.contact_stiffness, model.contact_damping, sc.damper.friction_coefficient,
-        model.substep, model.n_dof, model.tip_dofs[0], model.tip_dofs[1], tip_ref, n_sub,
-        states, command, exc, msq, _NO_HIST,
-    )
-    if not msq.max() < sc.beam.length**2:  # also catches NaN
-        raise DivergenceError(
-            f"simulation diverged: tip displacement is non-finite or exceeds the blade length "
-            f"(substep={model.substep} s)"
-        )
-
-
-_NO_HIST = np.empty((0, 0, 0))
 
 #: fields of ``measure``'s output rows
 MEAS_FIELDS = (
@@ -509,7 +484,9 @@ def _advance_measure(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_su
 
 def step_and_measure(model: DamperModel, states, command, exc, n_sub: int, msq, tip_ref, statics, meas,
                      obs_map, obs):
-    """``advance_lean`` then ``measure`` in one compiled call (the env's hot path)."""
+    """``advance`` then ``measure`` in one compiled call, without argument conversion (the
+    env's hot path). ``command`` (n_env,) and ``exc`` (n_env, 4) must be contiguous float64;
+    the tip measures go into ``msq`` (n_env, 4). Raises ``DivergenceError``."""
     sc = model.scenario
     wl, _, wr, _ = model.platform_dofs
     worst = _advance_measure(
@@ -520,10 +497,14 @@ def step_and_measure(model: DamperModel, states, command, exc, n_sub: int, msq, 
         float(model.const_force[model.radial_dof]), statics, meas, *obs_map, obs,
     )
     if not worst < sc.beam.length**2:
-        raise DivergenceError(
-            f"simulation diverged: tip displacement is non-finite or exceeds the blade length "
-            f"(substep={model.substep} s); use a shorter control_period or check the parameters"
-        )
+        raise _divergence(model, "")
+
+
+def _divergence(model: DamperModel, where: str) -> DivergenceError:
+    return DivergenceError(
+        f"simulation diverged{where}: tip displacement is non-finite or exceeds the blade length "
+        f"(substep={model.substep} s); use a shorter control_period or check the parameters"
+    )
 
 
 _NO_IDX = np.zeros(0, dtype=np.int64)
