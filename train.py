@@ -55,7 +55,8 @@ def load_hyperparams(algo: str, overrides: dict) -> dict:
     if ENV_ID not in data:
         raise SystemExit(f"error: {path} has no entry for {ENV_ID}")
     hp = dict(data[ENV_ID])
-    unknown_ok = set(hp) | {"policy_kwargs", "n_timesteps", "n_envs", "noise_type", "noise_std", "normalize"}
+    unknown_ok = set(hp) | {"policy_kwargs", "n_timesteps", "n_envs", "noise_type", "noise_std", "normalize",
+                            "env_kwargs"}
     for k in overrides:
         if k not in unknown_ok and not _is_algo_kwarg(algo, k):
             raise SystemExit(f"error: unknown hyperparameter {k!r} for {algo}")
@@ -81,7 +82,7 @@ def build_model_kwargs(algo: str, hp: dict, n_actions: int = 1) -> dict:
     from stable_baselines3.common.noise import NormalActionNoise
 
     kw = {k: v for k, v in hp.items()
-          if k not in ("n_timesteps", "n_envs", "noise_type", "noise_std", "policy", "normalize")}
+          if k not in ("n_timesteps", "n_envs", "noise_type", "noise_std", "policy", "normalize", "env_kwargs")}
     for key in ("learning_rate", "clip_range"):
         val = kw.get(key)
         if isinstance(val, str) and val.startswith("lin_"):
@@ -138,8 +139,12 @@ def main(argv=None) -> Path:
     from stable_baselines3.common.utils import set_random_seed
 
     torch.set_num_threads(max(1, args.threads))
-    env_kwargs = parse_kv(args.env_kwargs, "--env-kwargs")
     hp = load_hyperparams(args.algo, parse_kv(args.hyperparams, "--hyperparams"))
+    yaml_env_kwargs = hp.get("env_kwargs") or {}
+    if not isinstance(yaml_env_kwargs, dict):
+        raise SystemExit(f"error: env_kwargs in the {args.algo} hyperparameters must be a mapping, got {yaml_env_kwargs!r}")
+    # as in rl-zoo: env_kwargs of the YAML, then --env-kwargs on top
+    env_kwargs = {**yaml_env_kwargs, **parse_kv(args.env_kwargs, "--env-kwargs")}
     n_envs = args.n_envs or int(hp.get("n_envs", 1))
     if n_envs < 1:
         raise SystemExit(f"error: --n-envs={n_envs} must be >= 1")

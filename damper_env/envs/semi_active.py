@@ -11,7 +11,7 @@ import numpy as np
 from gymnasium import spaces
 
 from ..physics import core
-from ..physics.model import DamperModel, build_model
+from ..physics.model import DamperModel, build_model, pair_frequencies
 from ..physics.params import ScenarioParams, check_real
 
 __all__ = ["SemiActiveDamperEnv", "EnvConfig", "make_config", "TIP_REF", "PLATFORM_REF"]
@@ -41,6 +41,8 @@ class EnvConfig:
     warmup: float
     privileged: bool
     effort_weight: float
+    resonance_fraction: float = 0.0
+    resonance_window: tuple[float, float] | None = None
 
     @property
     def frequency_band(self) -> tuple[float, float]:
@@ -84,6 +86,7 @@ def make_config(
     warmup: float = 2.0,
     privileged: bool = False,
     effort_weight: float = 0.0,
+    resonance_fraction: float = 0.0,
     physics: dict | None = None,
 ) -> EnvConfig:
     """Validate the env arguments (see ``SemiActiveDamperEnv``) and build the config."""
@@ -117,6 +120,8 @@ def make_config(
         )
     warm = check_real("warmup", warmup, 0.0, 60.0, low_open=False)
     ew = check_real("effort_weight", effort_weight, 0.0, None, low_open=False)
+    rf = check_real("resonance_fraction", resonance_fraction, 0.0, 1.0, low_open=False)
+    window = resonance_window(sc) if rf > 0.0 else None
     return EnvConfig(
         scenario=sc,
         actuation=actuation,
@@ -127,7 +132,33 @@ def make_config(
         warmup=warm,
         privileged=bool(privileged),
         effort_weight=ew,
+        resonance_fraction=rf,
+        resonance_window=window,
     )
+
+
+#: half-width added on each side of the first-pair resonance interval, Hz
+RESONANCE_MARGIN = 0.5
+
+
+def resonance_window(scenario: ScenarioParams) -> tuple[float, float]:
+    """Frequencies (Hz) where the first blade-pair resonance lies, for any damper load.
+
+    A friction damper's first resonance moves between the pair's frequency with the
+    damper removed (``free``, zero load) and with it stuck (``stuck``, large load), so
+    its peak lies in [f_free, f_stuck], widened by ``RESONANCE_MARGIN`` on each side
+    and clipped to the band. Default scenario: [22.75, 24.25] Hz.
+    """
+    pf = pair_frequencies(scenario, n_modes=1)
+    lo, hi = scenario.band
+    a = min(pf.free[0], pf.stuck[0]) - RESONANCE_MARGIN
+    b = max(pf.free[0], pf.stuck[0]) + RESONANCE_MARGIN
+    a, b = max(a, lo), min(b, hi)
+    if not a < b:
+        raise ValueError(
+            f"resonance_fraction > 0 needs the first-pair resonance [{a:.3g}, {b:.3g}] Hz inside band={scenario.band}"
+        )
+    return float(a), float(b)
 
 
 class DamperSim:
@@ -360,7 +391,10 @@ class SemiActiveDamperEnv(gym.Env):
     episode starts in the passive steady response; ``start="rest"`` starts from the
     static rest state. The excitation frequency is drawn uniformly from
     ``frequency_band`` (22-29 Hz) at each reset unless fixed by ``excitation_frequency``
-    or by ``reset(options={"excitation_frequency": f})``; the initial excitation phase is
+    or by ``reset(options={"excitation_frequency": f})``. With ``resonance_fraction`` p > 0
+    a share p of the draws instead comes uniformly from ``resonance_window`` (the first
+    pair resonance between its damper-removed and damper-stuck frequencies, +-0.5 Hz:
+    22.75-24.25 Hz by default), where the band peak of every damper lies; the initial excitation phase is
     drawn uniformly in [0, 2 pi). ``options={"start": "rest"}`` overrides the start.
 
     ## Episode End
@@ -379,7 +413,7 @@ class SemiActiveDamperEnv(gym.Env):
     (``"semi-active"`` or ``"passive"``), ``n_elements`` (per blade, default 6),
     ``control_period`` (s, default 1e-3, a multiple of the 0.5 ms substep),
     ``start`` (``"settled"``/``"rest"``), ``warmup`` (s), ``privileged`` (bool),
-    ``effort_weight`` (>= 0), ``physics`` (dict of overrides, e.g.
+    ``effort_weight`` (>= 0), ``resonance_fraction`` (in [0, 1], default 0), ``physics`` (dict of overrides, e.g.
     ``{"damper": {"friction_coefficient": 0.5}}``), ``render_mode``
     (``"rgb_array"`` or ``"human"``). Bad values raise ``ValueError`` naming the
     argument; unknown arguments raise ``TypeError``.
@@ -472,15 +506,28 @@ def _check_action(action, n: int) -> np.ndarray:
     return np.clip(a, -1.0, 1.0)
 
 
+def draw_frequency(cfg: EnvConfig, u: float) -> float:
+    """Excitation frequency (Hz) for a uniform variate ``u`` in [0, 1), by inverse CDF.
+
+    The density is uniform over ``frequency_band``, mixed with probability
+    ``resonance_fraction`` with a uniform density over ``resonance_window``.
+    """
+    lo, hi = cfg.frequency_band
+    frac = cfg.resonance_fraction
+    if u < frac:
+        a, b = cfg.resonance_window
+        return a + (u / frac) * (b - a)
+    return lo + ((u - frac) / (1.0 - frac)) * (hi - lo)
+
+
 def _reset_options(cfg: EnvConfig, options: dict | None, rng: np.random.Generator):
     options = dict(options or {})
     unknown = set(options) - {"excitation_frequency", "start"}
     if unknown:
         raise TypeError(f"unknown reset option(s) {sorted(unknown)}; known: ['excitation_frequency', 'start']")
-    lo, hi = cfg.frequency_band
     freq = options.get("excitation_frequency", cfg.excitation_frequency)
     # draw even when fixed so that the RNG stream does not depend on the options
-    drawn = float(rng.uniform(lo, hi))
+    drawn = draw_frequency(cfg, float(rng.random()))
     if freq is None:
         freq = drawn
     freq = check_real("excitation_frequency", freq, 0.0, 1000.0)

@@ -37,7 +37,9 @@ def test_each_algorithm_trains_300_steps_and_saves(tmp_path, algo):
     assert (run / "model.zip").is_file()
     cfg = yaml.safe_load((run / "config.yml").read_text())
     assert cfg["algo"] == algo and cfg["seed"] == 0 and cfg["timesteps_done"] >= 300
-    assert cfg["env_kwargs"] == {"warmup": 0.05}
+    # the YAML's env_kwargs (as in rl-zoo), with --env-kwargs on top
+    yml = yaml.safe_load((ROOT / "agents" / "hyperparams" / f"{algo}.yml").read_text())
+    assert cfg["env_kwargs"] == {**yml[train.ENV_ID].get("env_kwargs", {}), "warmup": 0.05}
     assert any((run / "checkpoints").glob("*.zip"))
     assert any((run / "tb").rglob("events.out.tfevents*"))
     model, found_algo, _ = evaluate.load_model(run)

@@ -133,6 +133,57 @@ def test_frequencies_are_drawn_across_the_band():
     assert 60 < np.sum(f < 25.5) < 140
 
 
+def test_uniform_draws_follow_the_seeded_generator():
+    # oracle: Gymnasium's seeding of np_random, then one uniform draw per reset
+    from gymnasium.utils import seeding
+
+    env = make(warmup=0.0)
+    lo, hi = env.unwrapped.frequency_band
+    rng, _ = seeding.np_random(11)
+    for k in range(5):
+        f = env.reset(seed=11 if k == 0 else None)[1]["excitation_frequency"]
+        assert f == pytest.approx(rng.uniform(lo, hi), rel=1e-14)
+        rng.uniform(0.0, 2 * np.pi)  # the phase draw
+
+
+def test_resonance_window_brackets_the_first_pair_frequencies():
+    # oracle: the pair's natural frequencies with the damper removed / stuck (an
+    # eigenproblem of the assembled model) and the documented 0.5 Hz margin
+    from damper_env.physics.model import pair_frequencies
+
+    env = make(warmup=0.0, resonance_fraction=0.3)
+    a, b = env.unwrapped.cfg.resonance_window
+    pf = pair_frequencies(n_modes=1)
+    assert a == pytest.approx(pf.free[0] - 0.5, abs=1e-12)
+    assert b == pytest.approx(pf.stuck[0] + 0.5, abs=1e-12)
+    assert 22.0 < a < 23.2 < 23.8 < b < 24.5
+    assert make(warmup=0.0).unwrapped.cfg.resonance_window is None
+
+
+@pytest.mark.parametrize("p", [0.0, 0.5, 1.0])
+def test_resonance_fraction_gives_the_documented_mixture(p):
+    # oracle: Kolmogorov-Smirnov test against the analytic mixture CDF
+    # p U(window) + (1 - p) U(band); a wrong share or window fails at this sample size
+    from scipy import stats
+
+    env = make(warmup=0.0, resonance_fraction=p)
+    lo, hi = env.unwrapped.frequency_band
+    a, b = env.unwrapped.cfg.resonance_window or (lo, hi)
+    env.reset(seed=2)
+    f = np.array([env.reset()[1]["excitation_frequency"] for _ in range(400)])
+
+    def cdf(x):
+        return p * np.clip((x - a) / (b - a), 0, 1) + (1 - p) * np.clip((x - lo) / (hi - lo), 0, 1)
+
+    assert stats.kstest(f, cdf).pvalue > 1e-3
+    # and the sample rejects a clearly different share
+    if p == 0.5:
+        def cdf_wrong(x):
+            return 0.2 * np.clip((x - a) / (b - a), 0, 1) + 0.8 * np.clip((x - lo) / (hi - lo), 0, 1)
+
+        assert stats.kstest(f, cdf_wrong).pvalue < 1e-3
+
+
 # ---------------------------------------------------------------------- reset options
 def test_reset_option_fixes_frequency_for_one_episode():
     env = make()
@@ -205,6 +256,9 @@ def test_reset_options_bad_keys_and_values():
         ({"start": "x"}, "start"),
         ({"warmup": -1}, "warmup"),
         ({"effort_weight": -0.1}, "effort_weight"),
+        ({"resonance_fraction": -0.1}, "resonance_fraction"),
+        ({"resonance_fraction": 1.5}, "resonance_fraction"),
+        ({"resonance_fraction": math.nan}, "resonance_fraction"),
         ({"physics": {"damper": {"friction_coefficient": -1}}}, "friction_coefficient"),
     ],
 )

@@ -63,7 +63,7 @@ def test_sync_vector_env_default_autoreset_is_next_step():
 @pytest.mark.parametrize("make_native", ["make_vec", "direct"])
 def test_native_vector_env_equals_sync_vector_env(make_native):
     n, steps = 4, 120  # two autoresets at steps 51 and 102
-    kw = {"warmup": WARM, "effort_weight": 0.3}
+    kw = {"warmup": WARM, "effort_weight": 0.3, "resonance_fraction": 0.5}
     if make_native == "make_vec":
         native = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point",
                               max_episode_steps=T_MAX, **kw)
