@@ -43,6 +43,7 @@ class EnvConfig:
     effort_weight: float
     resonance_fraction: float = 0.0
     resonance_window: tuple[float, float] | None = None
+    feedforward: tuple[float, float, float] | None = None  # (mean N, amplitude N, phase rad)
 
     @property
     def frequency_band(self) -> tuple[float, float]:
@@ -87,6 +88,7 @@ def make_config(
     privileged: bool = False,
     effort_weight: float = 0.0,
     resonance_fraction: float = 0.0,
+    feedforward: dict | None = None,
     physics: dict | None = None,
 ) -> EnvConfig:
     """Validate the env arguments (see ``SemiActiveDamperEnv``) and build the config."""
@@ -122,6 +124,7 @@ def make_config(
     ew = check_real("effort_weight", effort_weight, 0.0, None, low_open=False)
     rf = check_real("resonance_fraction", resonance_fraction, 0.0, 1.0, low_open=False)
     window = resonance_window(sc) if rf > 0.0 else None
+    ff = _check_feedforward(feedforward, sc.actuator.max_load, actuation)
     return EnvConfig(
         scenario=sc,
         actuation=actuation,
@@ -134,7 +137,23 @@ def make_config(
         effort_weight=ew,
         resonance_fraction=rf,
         resonance_window=window,
+        feedforward=ff,
     )
+
+
+def _check_feedforward(ff, max_load: float, actuation: str):
+    """Validate ``feedforward={"mean": N, "amplitude": N, "phase": rad}``; return a tuple or None."""
+    if ff is None:
+        return None
+    keys = ("mean", "amplitude", "phase")
+    if not isinstance(ff, dict) or set(ff) != set(keys):
+        raise ValueError(f"feedforward={ff!r} must be None or a dict with exactly the keys {list(keys)}")
+    if actuation != "semi-active":
+        raise ValueError(f"feedforward={ff!r} needs actuation='semi-active', got {actuation!r}")
+    mean = check_real("feedforward.mean", ff["mean"], 0.0, max_load, low_open=False)
+    amp = check_real("feedforward.amplitude", ff["amplitude"], 0.0, max_load, low_open=False)
+    phase = check_real("feedforward.phase", ff["phase"], -100.0, 100.0)
+    return (mean, amp, phase)
 
 
 #: half-width added on each side of the first-pair resonance interval, Hz
@@ -206,10 +225,22 @@ class DamperSim:
 
     # -- actuation ---------------------------------------------------------------
     def command_from_action(self, action: np.ndarray) -> np.ndarray:
-        """Actuator command (N) for actions in [-1, 1]: total radial load (a+1)/2 * max_load."""
+        """Actuator command (N) for actions in [-1, 1]: total radial load (a+1)/2 * max_load.
+
+        With a ``feedforward`` (N0, A, phi) the total load is instead
+        N0 + A cos(theta + phi) + a max_load / 2, saturated to [0, max_load], with theta the
+        excitation phase of the current observation.
+        """
         if not self.semi_active:
             return np.zeros(action.shape[0])
-        return 0.5 * (action + 1.0) * self.max_load - self.f_c
+        ff = self.cfg.feedforward
+        if ff is None:
+            return 0.5 * (action + 1.0) * self.max_load - self.f_c
+        mean, amp, phase = ff
+        c, s = math.cos(phase), math.sin(phase)
+        cos_t, sin_t = self.obs[:, 6].astype(np.float64), self.obs[:, 5].astype(np.float64)
+        total = mean + amp * (cos_t * c - sin_t * s) + 0.5 * action * self.max_load
+        return np.clip(total, 0.0, self.max_load) - self.f_c
 
     def action_for_total_load(self, total):
         """Inverse map: the constant action whose commanded total radial load is ``total`` N."""
@@ -224,7 +255,8 @@ class DamperSim:
         self.states[i] = core.initial_state(self.model, 0.0, 1)[0]
         self.command[i] = 0.0
         self.msq[i] = 0.0
-        self.last_action[i] = self.action_for_total_load(self.f_c) if self.semi_active else 0.0
+        passive_action = self.action_for_total_load(self.f_c) if self.cfg.feedforward is None else 0.0
+        self.last_action[i] = passive_action if self.semi_active else 0.0
         if start == "settled" and self.cfg.warmup > 0:
             n = int(round(self.cfg.warmup / self.model.substep))
             row = self.states[i : i + 1]
@@ -355,6 +387,12 @@ class SemiActiveDamperEnv(gym.Env):
     is accepted and ignored. A NaN or infinite action raises ``ValueError``; finite actions
     outside [-1, 1] are clipped, as the actuator saturates.
 
+    With ``feedforward={"mean": N0, "amplitude": A, "phase": phi}`` (N, N, rad) the action
+    is a correction to a load schedule locked to the engine-order phase theta (obs 5-6):
+    ``P_cmd = N0 + A cos(theta + phi) + a max_load / 2``, saturated to [0, max_load]. With
+    ``a = 0`` this is the synchronous-modulation law of ``agents.controllers``; a learner
+    then starts from that law and learns a residual (feedforward plus feedback).
+
     ## Observation Space
     ``Box(low, high, (8,), float32)`` (14 with ``privileged=True``), bounds +-1e4 on the
     vibration signals, +-1 on the load and phase, +-50 on the frequency; signals a rig can
@@ -413,7 +451,8 @@ class SemiActiveDamperEnv(gym.Env):
     (``"semi-active"`` or ``"passive"``), ``n_elements`` (per blade, default 6),
     ``control_period`` (s, default 1e-3, a multiple of the 0.5 ms substep),
     ``start`` (``"settled"``/``"rest"``), ``warmup`` (s), ``privileged`` (bool),
-    ``effort_weight`` (>= 0), ``resonance_fraction`` (in [0, 1], default 0), ``physics`` (dict of overrides, e.g.
+    ``effort_weight`` (>= 0), ``resonance_fraction`` (in [0, 1], default 0),
+    ``feedforward`` (None or a dict, see Action Space), ``physics`` (dict of overrides, e.g.
     ``{"damper": {"friction_coefficient": 0.5}}``), ``render_mode``
     (``"rgb_array"`` or ``"human"``). Bad values raise ``ValueError`` naming the
     argument; unknown arguments raise ``TypeError``.
