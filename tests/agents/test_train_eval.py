@@ -48,6 +48,15 @@ def test_each_algorithm_trains_300_steps_and_saves(tmp_path, algo):
     assert act.shape == (3, 1) and np.all(np.abs(act) <= 1.0)
 
 
+@pytest.mark.smoke
+def test_env_kwargs_flag_overrides_the_yaml(tmp_path):
+    run = train.main(["--algo", "sac", "--log-dir", str(tmp_path), *FAST, "resonance_fraction=0.2",
+                      *ALGO_FAST["sac"]])
+    cfg = yaml.safe_load((run / "config.yml").read_text())
+    assert cfg["env_kwargs"]["resonance_fraction"] == 0.2
+    assert cfg["env_kwargs"]["warmup"] == 0.05
+
+
 def test_seeded_run_is_reproducible(tmp_path):
     import torch
 
