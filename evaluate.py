@@ -71,9 +71,12 @@ def _load_config(run_dir: Path) -> dict:
 
 
 def _config_key(run_dir: Path):
+    """The effective training configuration (the YAML's env_kwargs count once, merged into env_kwargs)."""
     c = _load_config(run_dir)
-    return json.dumps({k: c.get(k) for k in ("algo", "total_timesteps", "n_envs", "env_kwargs", "hyperparams")},
-                      sort_keys=True, default=str)
+    key = {k: c.get(k) for k in ("algo", "total_timesteps", "n_envs", "env_kwargs", "hyperparams")}
+    if isinstance(key["hyperparams"], dict):
+        key["hyperparams"] = {k: v for k, v in key["hyperparams"].items() if k != "env_kwargs"}
+    return json.dumps(key, sort_keys=True, default=str)
 
 
 def _seed(run_dir: Path):
