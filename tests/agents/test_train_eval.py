@@ -113,3 +113,30 @@ def test_rl_zoo_trains_the_env(tmp_path):
     res = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr[-2000:]
     assert list(tmp_path.rglob("*.zip")), "rl_zoo3 saved no model"
+
+
+def test_find_models_takes_the_newest_batch_of_one_config(tmp_path):
+    # runs of the same effective config (env_kwargs from the YAML or from --env-kwargs) form
+    # one batch; an older run of another config and an older duplicate seed are left out
+    import os
+
+    def run(name, seed, env_kwargs, hp, mtime):
+        d = tmp_path / "sac" / name
+        (d / "best_model").mkdir(parents=True)
+        cfg = {"algo": "sac", "seed": seed, "total_timesteps": 10, "n_envs": 1, "env_kwargs": env_kwargs,
+               "hyperparams": hp}
+        (d / "config.yml").write_text(yaml.safe_dump(cfg))
+        for f in (d / "model.zip", d / "best_model" / "best_model.zip"):
+            f.write_bytes(b"")
+        os.utime(d / "model.zip", (mtime, mtime))
+        return d
+
+    hp = {"gamma": 0.99}
+    run("old_other", 0, {}, hp, 1.0)
+    run("a_cli", 0, {"resonance_fraction": 0.5}, hp, 2.0)
+    run("b_cli", 1, {"resonance_fraction": 0.5}, hp, 3.0)
+    run("c_yaml", 1, {"resonance_fraction": 0.5}, {**hp, "env_kwargs": {"resonance_fraction": 0.5}}, 4.0)
+    found = evaluate.find_models(tmp_path)
+    names = sorted({p.parent.name if p.name == "model.zip" else p.parent.parent.name for p in found})
+    assert names == ["a_cli", "c_yaml"]  # seed 1: the later run wins
+    assert len(found) == 4  # each with its best checkpoint
