@@ -16,24 +16,42 @@ from .evaluation import EvalSettings, evaluate_controller, evaluate_passive  # n
 __all__ = ["make_all"]
 
 
+def _agent_group(name: str) -> str:
+    """'sac_seed3_best' -> 'sac_best'; names without a seed are their own group."""
+    parts = name.split("_")
+    return "_".join(p for p in parts if not (p.startswith("seed") and p[4:].isdigit()))
+
+
 def _fr_plot(path, best, sweep, oracle, laws, agents):
-    fig, ax = plt.subplots(figsize=(8, 5))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 5), sharey=True)
     for fr in sweep:
         if fr.name != best.name:
             ax.plot(fr.frequencies[fr.in_band], fr.tip_amplitude[fr.in_band] * 1e3, color="0.75", lw=0.8)
     ax.plot([], [], color="0.75", lw=0.8, label="passive 0.1-0.5 kg")
-    ax.plot(best.frequencies[best.in_band], best.tip_amplitude[best.in_band] * 1e3, "k", lw=2,
-            label=f"passive optimum ({best.params['damper_mass_kg']:.2f} kg)")
+    for a in (ax, ax2):
+        a.plot(best.frequencies[best.in_band], best.tip_amplitude[best.in_band] * 1e3, "k", lw=2,
+               label=f"passive optimum ({best.params['damper_mass_kg']:.2f} kg)")
     ax.plot(oracle.frequencies[oracle.in_band], oracle.tip_amplitude[oracle.in_band] * 1e3, "k--", label="scheduled oracle")
     for fr in laws.values():
         ax.plot(fr.frequencies[fr.in_band], fr.tip_amplitude[fr.in_band] * 1e3, lw=1.2, label=fr.name)
+    # agents: one colour per group (algorithm, final or best), thin lines per seed, bold mean
+    groups = {}
     for fr in agents:
-        ax.plot(fr.frequencies[fr.in_band], fr.tip_amplitude[fr.in_band] * 1e3, lw=1.5, label=fr.name)
-    ax.set_xlabel("excitation frequency (Hz)")
+        groups.setdefault(_agent_group(fr.name), []).append(fr)
+    for k, (g, frs) in enumerate(groups.items()):
+        color = f"C{k % 10}"
+        for fr in frs:
+            ax2.plot(fr.frequencies[fr.in_band], fr.tip_amplitude[fr.in_band] * 1e3, color=color, lw=0.6, alpha=0.5)
+        f0 = frs[0].frequencies[frs[0].in_band]
+        mean = np.mean([fr.tip_amplitude[fr.in_band] for fr in frs], axis=0) * 1e3
+        ax2.plot(f0, mean, color=color, lw=2, label=f"{g} (mean of {len(frs)})")
+    ax.set_title("Baselines")
+    ax2.set_title("RL agents: seeds (thin) and their mean (bold)")
+    for a in (ax, ax2):
+        a.set_xlabel("excitation frequency (Hz)")
+        a.legend(fontsize=7)
+        a.grid(alpha=0.3)
     ax.set_ylabel("steady tip amplitude, larger blade (mm)")
-    ax.set_title("Frequency response across the band")
-    ax.legend(fontsize=7, ncol=2)
-    ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
