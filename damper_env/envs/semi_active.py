@@ -192,6 +192,9 @@ class DamperSim:
         self.f_c = float(self.model.const_force[self.model.radial_dof])  # N, outward
         self.max_load = sc.actuator.max_load
         self.semi_active = cfg.actuation == "semi-active"
+        if cfg.feedforward is not None:  # (N0, A cos phi, A sin phi), N
+            mean, amp, phase = cfg.feedforward
+            self._ff = (mean, amp * math.cos(phase), amp * math.sin(phase))
         self.states = np.zeros((n_env, self.model.layout.size))
         self.command = np.zeros(n_env)  # actuator command, N
         self.msq = np.zeros((n_env, 4))
@@ -233,13 +236,11 @@ class DamperSim:
         """
         if not self.semi_active:
             return np.zeros(action.shape[0])
-        ff = self.cfg.feedforward
-        if ff is None:
+        if self.cfg.feedforward is None:
             return 0.5 * (action + 1.0) * self.max_load - self.f_c
-        mean, amp, phase = ff
-        c, s = math.cos(phase), math.sin(phase)
+        mean, ac, as_ = self._ff
         cos_t, sin_t = self.obs[:, 6].astype(np.float64), self.obs[:, 5].astype(np.float64)
-        total = mean + amp * (cos_t * c - sin_t * s) + 0.5 * action * self.max_load
+        total = mean + ac * cos_t - as_ * sin_t + 0.5 * action * self.max_load
         return np.clip(total, 0.0, self.max_load) - self.f_c
 
     def action_for_total_load(self, total):
