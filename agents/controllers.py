@@ -17,6 +17,8 @@ import math
 
 import numpy as np
 
+from damper_env.physics.params import ScenarioParams
+
 __all__ = [
     "Controller",
     "ConstantLoad",
@@ -28,12 +30,13 @@ __all__ = [
     "CLASSICAL_LAWS",
 ]
 
-#: default actuator load range, N (ActuatorParams.max_load)
-P_MAX = 1.2 * 0.5 * (2 * math.pi * 50.0) ** 2 * 0.4
+#: actuator load range of the default scenario, N (``ActuatorParams.max_load``); a
+#: controller run in an env uses that env's own value (``Controller.bind``)
+P_MAX = ScenarioParams().actuator.max_load
 
 
-def load_to_action(load_n: float, p_max: float = P_MAX) -> float:
-    """The action that commands a total radial load of ``load_n`` N."""
+def load_to_action(load_n, p_max: float = P_MAX):
+    """The action that commands a total radial load of ``load_n`` N (actuator range ``p_max`` N)."""
     return 2.0 * load_n / p_max - 1.0
 
 
@@ -41,6 +44,12 @@ class Controller:
     """Base class: ``reset(n)`` before an evaluation, then ``__call__(obs) -> actions``."""
 
     name = "controller"
+    #: actuator load range, N; ``bind`` sets it from the env the controller runs in
+    max_load: float = P_MAX
+
+    def bind(self, sim) -> None:
+        """Take the actuator's load range from the env's simulation (``DamperSim``)."""
+        self.max_load = float(sim.max_load)
 
     def reset(self, n_env: int) -> None:
         pass
@@ -60,7 +69,7 @@ class ConstantLoad(Controller):
     name: str = "constant_load"
 
     def __call__(self, obs):
-        return np.full(obs.shape[0], load_to_action(self.load))
+        return np.full(obs.shape[0], load_to_action(self.load, self.max_load))
 
 
 @dataclasses.dataclass
@@ -80,7 +89,7 @@ class LyapunovSwitching(Controller):
 
     def __call__(self, obs):
         grow = obs[:, 0] * obs[:, 1] > 0.0
-        return np.where(grow, load_to_action(self.high), load_to_action(self.low))
+        return np.where(grow, load_to_action(self.high, self.max_load), load_to_action(self.low, self.max_load))
 
 
 @dataclasses.dataclass
@@ -99,7 +108,7 @@ class HomogeneousFriction(Controller):
 
     def __call__(self, obs):
         load = self.offset + self.gain * np.abs(obs[:, 0])
-        return np.clip(load_to_action(load), -1.0, 1.0)
+        return np.clip(load_to_action(load, self.max_load), -1.0, 1.0)
 
 
 @dataclasses.dataclass
@@ -122,17 +131,25 @@ class SynchronousModulation(Controller):
     def __call__(self, obs):
         c, s = math.cos(self.phase), math.sin(self.phase)
         load = self.mean + self.amplitude * (obs[:, 6] * c - obs[:, 5] * s)
-        return np.clip(load_to_action(load), -1.0, 1.0)
+        return np.clip(load_to_action(load, self.max_load), -1.0, 1.0)
 
 
 class PolicyController(Controller):
-    """A trained SB3 policy, deterministic."""
+    """A trained SB3 policy, deterministic.
 
-    def __init__(self, model, name: str):
+    ``obs_normalizer``: the training run's ``VecNormalize`` (loaded from its
+    ``vecnormalize.pkl``), whose frozen statistics normalise the observations as in
+    training; None for a run trained on raw observations.
+    """
+
+    def __init__(self, model, name: str, obs_normalizer=None):
         self.model = model
         self.name = name
+        self.obs_normalizer = obs_normalizer
 
     def __call__(self, obs):
+        if self.obs_normalizer is not None:
+            obs = self.obs_normalizer.normalize_obs(obs)
         act, _ = self.model.predict(obs, deterministic=True)
         return np.asarray(act, dtype=np.float64).reshape(-1)
 

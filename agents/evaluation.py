@@ -5,8 +5,12 @@ env, one sub-env per excitation frequency: passive designs with
 ``actuation="passive", damper_mass=m``, controllers in the default semi-active env.
 Each run starts settled under the damper's own centrifugal load (2 s warm-up), runs the
 controller for ``duration`` s and measures the steady response over the last ``window``
-s: the tip amplitude (max - min)/2 of the larger of the two blades, and the root bending
-stress amplitude. The band peak is the largest amplitude over the in-band grid.
+s: the tip amplitude, half the peak-to-peak of the *absolute* tip displacement
+``info["tip_displacement"]`` of the larger of the two blades, and the root bending
+stress amplitude, from the absolute state. Nothing is measured about a reference that
+moves with the load: the blades' quasi-static response to a modulated load is real
+alternating motion and counts. The band peak is the largest amplitude over the in-band
+grid.
 """
 
 from __future__ import annotations
@@ -29,6 +33,8 @@ __all__ = [
     "passive_sweep",
     "scheduled_oracle",
     "PASSIVE_MASSES",
+    "scenario_for",
+    "centrifugal_load_per_kg",
 ]
 
 #: passive damper masses of the sweep, kg (9 masses over the seed's 0.1-0.5 kg)
@@ -99,6 +105,19 @@ class FrequencyResponse:
         return float(self.frequencies[i])
 
 
+def scenario_for(env_kwargs=None):
+    """The validated ``ScenarioParams`` of an env built with ``env_kwargs``."""
+    from damper_env.envs.semi_active import make_config
+
+    return make_config(**(env_kwargs or {})).scenario
+
+
+def centrifugal_load_per_kg(env_kwargs=None) -> float:
+    """Radial (centrifugal) load per kg of damper mass, Omega^2 R, in the env's scenario, N/kg."""
+    sc = scenario_for(env_kwargs)
+    return float(sc.excitation.rotor_speed**2 * sc.damper.radius)
+
+
 def _root_stress_coefficients(venv: DamperVectorEnv):
     """Root bending stress per (w1, psi1) of each blade: sigma = M c / I (Pa per m, rad)."""
     from damper_env.physics.beam import element_matrices
@@ -123,6 +142,8 @@ def run_frequency_response(venv: DamperVectorEnv, freqs, policy, settings: EvalS
     for i, f in enumerate(freqs):
         venv.reset_index(i, options={"excitation_frequency": float(f)})
     obs = venv.sim.observation()
+    if policy is not None and hasattr(policy, "bind"):
+        policy.bind(venv.sim)
     if policy is not None and hasattr(policy, "reset"):
         policy.reset(n)
     dt = venv.cfg.control_period
@@ -146,7 +167,7 @@ def run_frequency_response(venv: DamperVectorEnv, freqs, policy, settings: EvalS
             e0 = info["energy"]["friction"].copy()
             w0 = info["actuator_work"].copy()
         if k >= n_steps - n_win:
-            tip = info["tip_dynamic"]
+            tip = info["tip_displacement"]  # absolute, m
             lo = np.minimum(lo, tip)
             hi = np.maximum(hi, tip)
             st = venv.sim.states
@@ -159,7 +180,7 @@ def run_frequency_response(venv: DamperVectorEnv, freqs, policy, settings: EvalS
             if record is not None:
                 hist.append({
                     "time": float(info["time"][record]),
-                    "tip": info["tip_dynamic"][record].copy(),
+                    "tip": info["tip_displacement"][record].copy(),
                     "command": float(info["actuator_command"][record]),
                     "radial_load": float(info["radial_load"][record]),
                     "normal": info["normal_force"][record].copy(),
@@ -223,12 +244,16 @@ def passive_sweep(freqs, in_band, settings: EvalSettings, masses=PASSIVE_MASSES,
 def scheduled_oracle(freqs, in_band, settings: EvalSettings, loads=None, env_kwargs=None, progress=None):
     """Best constant load chosen separately at each frequency (an upper bound for slow schedules).
 
+    It schedules the actuator's constant total radial load, not the damper mass: the
+    wedge keeps the inertia of the env's ``damper_mass`` (0.2 kg by default), so a constant
+    load equal to another mass's centrifugal load is not that passive design (at 0.3 kg
+    and 24 Hz they differ by about 10 %).
+
     ``loads``: candidate constant total radial loads, N (default: the centrifugal loads of
-    0.05-0.6 kg dampers at the default speed, 23 values).
+    0.05-0.6 kg dampers at the scenario's rotor speed and radius, 23 values).
     """
     if loads is None:
-        omega = 2 * math.pi * 50.0
-        loads = np.linspace(0.05, 0.6, 23) * omega**2 * 0.4
+        loads = np.linspace(0.05, 0.6, 23) * centrifugal_load_per_kg(env_kwargs)
     runs = []
     for L in loads:
         runs.append(evaluate_controller(ConstantLoad(float(L)), freqs, in_band, settings, env_kwargs))

@@ -11,24 +11,24 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
-import math
 import time
 from pathlib import Path
 
 import numpy as np
 
 from .controllers import CLASSICAL_LAWS
-from .evaluation import EvalSettings, evaluate_controller
+from .evaluation import EvalSettings, centrifugal_load_per_kg, evaluate_controller
 
-__all__ = ["search_space", "tune", "TUNED_PATH", "load_tuned"]
+__all__ = ["search_space", "tune", "TUNED_PATH", "load_tuned", "tuned_env_kwargs"]
 
 TUNED_PATH = Path(__file__).with_name("tuned_laws.json")
-_FC = (2 * math.pi * 50.0) ** 2 * 0.4  # centrifugal load per kg at 3000 rpm and 0.4 m, N/kg
 
 
-def search_space() -> dict:
-    """Candidate parameters of each law (loads expressed via equivalent damper masses)."""
-    kg = lambda m: float(m * _FC)  # noqa: E731
+def search_space(env_kwargs=None) -> dict:
+    """Candidate parameters of each law (loads expressed via equivalent damper masses: the
+    centrifugal load per kg of the env's scenario times a mass)."""
+    per_kg = centrifugal_load_per_kg(env_kwargs)
+    kg = lambda m: float(m * per_kg)  # noqa: E731
     return {
         "lyapunov_switching": [
             {"high": kg(h), "low": kg(lo)}
@@ -42,7 +42,8 @@ def search_space() -> dict:
         "synchronous_modulation": [
             {"mean": kg(m), "amplitude": kg(a), "phase": float(p)}
             for m, a, p in itertools.product(
-                [0.25, 0.3, 0.35, 0.4], [0.1, 0.15, 0.2, 0.25, 0.3], np.linspace(0, 2 * np.pi, 12, endpoint=False)
+                [0.2, 0.25, 0.3, 0.35, 0.4], [0.05, 0.1, 0.15, 0.2, 0.25, 0.3],
+                np.linspace(0, 2 * np.pi, 12, endpoint=False)
             )
         ],
     }
@@ -53,12 +54,15 @@ def tuning_grid():
     return f, np.ones(f.size, bool)
 
 
-def tune(settings: EvalSettings | None = None, progress: bool = True) -> dict:
+def tune(settings: EvalSettings | None = None, progress: bool = True, env_kwargs=None) -> dict:
+    """Grid-search every law on the tuning grid in the env built with ``env_kwargs``; the
+    objective is the band peak of the absolute tip amplitude (``agents.evaluation``)."""
     settings = settings or EvalSettings(duration=2.5, window=0.8)
     freqs, in_band = tuning_grid()
     out = {"settings": {"duration_s": settings.duration, "window_s": settings.window,
-                        "frequencies_hz": freqs.tolist()}, "laws": {}}
-    space = search_space()
+                        "frequencies_hz": freqs.tolist(), "metric": "absolute tip, half peak-to-peak"},
+           "env_kwargs": dict(env_kwargs or {}), "laws": {}}
+    space = search_space(env_kwargs)
     total = sum(len(v) for v in space.values())
     try:
         from tqdm import tqdm
@@ -69,7 +73,7 @@ def tune(settings: EvalSettings | None = None, progress: bool = True) -> dict:
     for law, cands in space.items():
         rows = []
         for p in cands:
-            fr = evaluate_controller(CLASSICAL_LAWS[law](**p), freqs, in_band, settings)
+            fr = evaluate_controller(CLASSICAL_LAWS[law](**p), freqs, in_band, settings, env_kwargs)
             rows.append({"params": p, "band_peak_tip_amplitude_m": fr.band_peak})
             if bar is not None:
                 bar.update(1)
@@ -84,6 +88,11 @@ def load_tuned(path: Path = TUNED_PATH) -> dict:
     """{law: params} of the tuned laws."""
     data = json.loads(Path(path).read_text())
     return {k: v["best"]["params"] for k, v in data["laws"].items()}
+
+
+def tuned_env_kwargs(path: Path = TUNED_PATH) -> dict:
+    """The env arguments the laws of ``path`` were tuned in ({} = the default env)."""
+    return dict(json.loads(Path(path).read_text()).get("env_kwargs") or {})
 
 
 def main(argv=None):

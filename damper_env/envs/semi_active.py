@@ -24,6 +24,9 @@ PLATFORM_REF = 1.0e-4
 OMEGA_REF = 2.0 * math.pi * 25.0
 #: default substep of the physics core, s
 SUBSTEP = 5.0e-4
+#: time constant of the running mean of each tip that the reward's vibration measure is
+#: taken about, s (see ``SemiActiveDamperEnv``, Rewards)
+TIP_MEAN_TIME = 0.2
 
 _PHYSICS_GROUPS = ("beam", "damper", "excitation", "actuator")
 
@@ -210,7 +213,9 @@ class DamperSim:
             s0[tl], s0[tr], (s1[tl] - s0[tl]) / 1000.0, (s1[tr] - s0[tr]) / 1000.0,
             s0[wl] - s0[wr], ((s1[wl] - s1[wr]) - (s0[wl] - s0[wr])) / 1000.0,
         ])
-        self._tip_ref = np.ascontiguousarray(self.statics[:4])
+        # running mean of each absolute tip (the reward's reference), m; see TIP_MEAN_TIME
+        self.tip_mean = np.zeros((n_env, 2))
+        self.mean_rate = core.mean_rate_for(TIP_MEAN_TIME, self.model.substep)
         self.meas = np.zeros((n_env, len(core.MEAS_FIELDS)))
         mu = sc.damper.friction_coefficient
         # observation = meas[:, idx] * scale + offset
@@ -256,12 +261,14 @@ class DamperSim:
         self.states[i] = core.initial_state(self.model, 0.0, 1)[0]
         self.command[i] = 0.0
         self.msq[i] = 0.0
+        self.tip_mean[i] = self.statics[:2]
         passive_action = self.action_for_total_load(self.f_c) if self.cfg.feedforward is None else 0.0
         self.last_action[i] = passive_action if self.semi_active else 0.0
         if start == "settled" and self.cfg.warmup > 0:
             n = int(round(self.cfg.warmup / self.model.substep))
             row = self.states[i : i + 1]
-            core.advance(self.model, row, 0.0, self.exc[i : i + 1], n)
+            core.advance(self.model, row, 0.0, self.exc[i : i + 1], n, tip_mean=self.tip_mean[i : i + 1],
+                         mean_rate=self.mean_rate)
             self.states[i] = row[0]
         lay = self.model.layout
         # the episode's clock, energy and counters start here
@@ -278,14 +285,14 @@ class DamperSim:
     def step(self, actions: np.ndarray) -> np.ndarray:
         """Advance all envs one control period; return the tip measures (n, 4), m^2.
 
-        Columns: mean over the substeps of tip_L^2, tip_R^2, A_L^2, A_R^2 with the squared
-        instantaneous amplitude A^2 = tip^2 + (tip velocity / omega)^2 (tips about their
-        static position under the current load).
+        Columns: mean over the substeps of x_L^2, x_R^2, A_L^2, A_R^2 with x the absolute
+        tip displacement about its running mean (``TIP_MEAN_TIME``) and the squared
+        instantaneous amplitude A^2 = x^2 + (tip velocity / omega)^2.
         """
         if self.semi_active:
             self.command = self.command_from_action(actions)
         core.step_and_measure(self.model, self.states, self.command, self.exc, self.cfg.substeps, self.msq,
-                              self._tip_ref, self.statics, self.meas, self._obs_map, self.obs)
+                              self.tip_mean, self.mean_rate, self.statics, self.meas, self._obs_map, self.obs)
         return self.msq
 
     # -- measurements ---------------------------------------------------------------
@@ -403,7 +410,7 @@ class SemiActiveDamperEnv(gym.Env):
     |-----|--------|-----------------|
     | 0 | platform relative displacement w_L - w_R (about its static value) | m / 1e-4 |
     | 1 | platform relative velocity | (m/s) / (1e-4 * 2 pi 25) |
-    | 2 | left blade tip displacement about its static position (tip timing) | m / 2e-3 |
+    | 2 | left blade tip displacement about its static position under the current load (tip timing) | m / 2e-3 |
     | 3 | right blade tip displacement about its static position | m / 2e-3 |
     | 4 | achieved total radial load on the damper | 2 P / max_load - 1 |
     | 5 | sin of the excitation phase (once-per-rev signal times engine order) | - |
@@ -416,13 +423,36 @@ class SemiActiveDamperEnv(gym.Env):
     ## Rewards
     ``reward = vibration + effort`` with ``vibration = -(A_L^2 + A_R^2) / 2 / (2 mm)^2``,
     where ``A^2 = x^2 + (xdot / omega)^2`` is the squared instantaneous amplitude of a
-    blade tip's vibration at the excitation frequency omega (x about its static position),
-    averaged over the substeps of the control period. In steady harmonic motion A is the
-    tip amplitude, so the term is the mean square tip displacement without its
-    twice-per-cycle ripple; the passive optimum at resonance scores about -2 per step and
-    off resonance well under -1. And
-    ``effort = -effort_weight * (a - a_prev)^2`` (default weight 0). Both terms are in
-    ``info`` (``reward_vibration``, ``reward_effort``) and sum exactly to the reward.
+    blade tip's vibration at the excitation frequency omega, averaged over the substeps
+    of the control period. ``x`` is the *absolute* tip displacement about its running
+    mean, an exponential moving average with time constant ``TIP_MEAN_TIME`` = 0.2 s
+    (about 5 cycles; it starts at the static tip position and runs through the warm-up),
+    so the reward sees the whole alternating motion, including the blades' response to
+    a modulated load, and only the static offset of a steady load is removed.
+    Estimator error on steady harmonic motion at omega: the running mean's phase lag
+    makes the per-step value ripple twice per cycle by about +-1/(omega tau) (+-3.6 % at
+    22 Hz), and its cycle mean has a bias of -1/(2 (omega tau)^2) in A^2 (below 0.1 %
+    in the band); against the frequency-domain solution of the stuck, load-modulated
+    system (``tests/envs/test_load_modulation_oracle.py``) the implied rms amplitude is
+    within 0.3 % (documented tolerance 1 %). For motion at k times omega the velocity
+    term weights it (1 + k^2)/2 times its mean square, so higher harmonics are penalised
+    more, not less. After a step of the mean load, the static offset of the new load
+    decays with 0.2 s. The passive optimum at resonance scores about -2 per step and off
+    resonance well under -1. ``effort = -effort_weight * (a - a_prev)^2`` (default
+    weight 0). Both terms are in ``info`` (``reward_vibration``, ``reward_effort``) and
+    sum exactly to the reward.
+
+    ## Info
+    ``time`` (s), ``tip_displacement`` (absolute tips L/R, m: the measure of vibration;
+    the evaluation's amplitude is half its peak-to-peak), ``tip_dynamic`` (tips about
+    their static position under the *current achieved* load, m: the elastic response
+    not explained by the load quasi-statically; it leaves out the load-driven motion,
+    so it is an observation feature, never a vibration measure), ``normal_force`` and
+    ``friction_force`` (faces L/R, N), ``radial_load`` (total, N), ``actuator_command``
+    (total commanded, N), ``excitation_frequency`` (Hz), ``actuator_work`` (J since
+    reset), ``mean_square_tip`` and ``tip_amplitude_sq`` (the reward's x^2 and A^2 over
+    the step, m^2), ``energy`` {``input``, ``friction`` (L/R), ``material``,
+    ``stored``} (J since reset), ``reward_vibration``, ``reward_effort``.
 
     ## Starting State
     ``start="settled"`` (default): the damper rests in its static seat and the pair is run

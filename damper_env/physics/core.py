@@ -22,6 +22,7 @@ __all__ = [
     "tip_displacement",
     "excitation_array",
     "DivergenceError",
+    "mean_rate_for",
 ]
 
 OPEN, STICK, SLIP_POS, SLIP_NEG = 0, 1, 2, 3
@@ -45,7 +46,7 @@ def _face_forces(kn, kt, cn, ct, mu, st, p, sf, pd, sd, z):
 
 
 @numba.njit(cache=True, fastmath=True)
-def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, states, pcmd, exc, msq, hist):
+def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc, msq, hist):
     """Advance every state ``n_sub`` substeps of ``h``. See ``advance``."""
     n_env = states.shape[0]
     n_lev = phi.shape[0] - 1
@@ -227,8 +228,13 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, state
                     zp[f] = z1[f]
                     st[iz + f] = z1[f]
                 done += units >> lv
-            tl = st[itl] - tref[0] - tref[2] * st[2 * n]
-            tr = st[itr] - tref[1] - tref[3] * st[2 * n]
+            # tips about their running mean (an exponential moving average with weight
+            # alpha per substep; alpha = 0 keeps the reference fixed)
+            if alpha > 0.0:
+                tmean[e, 0] += alpha * (st[itl] - tmean[e, 0])
+                tmean[e, 1] += alpha * (st[itr] - tmean[e, 1])
+            tl = st[itl] - tmean[e, 0]
+            tr = st[itr] - tmean[e, 1]
             acc0 += tl * tl
             acc1 += tr * tr
             vl = st[n + itl]
@@ -321,7 +327,7 @@ def initial_state(model: DamperModel, actuator_load=0.0, n_env: int = 1) -> np.n
 
 
 def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int, history: bool = False,
-            tip_ref=None):
+            tip_mean=None, mean_rate: float = 0.0):
     """Advance states in place by ``n_sub`` substeps of ``model.substep`` s.
 
     Args:
@@ -331,13 +337,18 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
         excitation: (n_env, 4) from ``excitation_array``.
         n_sub: number of substeps.
         history: also return the per-substep history (n_env, n_sub, len(HIST_FIELDS)).
-        tip_ref: (tip0_L, tip0_R, dtip_L/dP, dtip_R/dP): tips are measured as
-            tip - tip0 - dtip/dP * P_actuator (m, m/N); default zeros (absolute tips).
+        tip_mean: (n_env, 2) float64 reference of the (left, right) tips, m, or None
+            (zeros: absolute tips). Updated in place when ``mean_rate`` > 0.
+        mean_rate: weight alpha of the running mean per substep, in [0, 1):
+            ``mean += alpha (tip - mean)`` after every substep (an exponential moving
+            average with time constant ``-substep / log(1 - alpha)``); 0 keeps ``tip_mean``
+            fixed.
 
     Returns:
         (tip_measures (n_env, 4), history or None): the mean over the substeps of
-        tip_L^2, tip_R^2, and of the squared instantaneous amplitudes
-        tip_L^2 + (v_L/omega)^2, tip_R^2 + (v_R/omega)^2 (m^2), tips as set by ``tip_ref``.
+        x_L^2, x_R^2, and of the squared instantaneous amplitudes
+        x_L^2 + (v_L/omega)^2, x_R^2 + (v_R/omega)^2 (m^2), with x = tip - tip_mean. The
+        history's tip fields are the same x.
     Raises:
         DivergenceError if a state becomes non-finite or a tip exceeds the blade length.
     """
@@ -348,6 +359,7 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
     exc = np.ascontiguousarray(excitation, dtype=float)
     msq = np.empty((n_env, 4))
     hist = np.empty((n_env, n_sub, len(HIST_FIELDS))) if history else np.empty((n_env, 0, 0))
+    tm, alpha = _check_tip_mean(tip_mean, mean_rate, n_env)
     sc = model.scenario
     _advance(
         model.phi,
@@ -361,7 +373,8 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
         model.n_dof,
         model.tip_dofs[0],
         model.tip_dofs[1],
-        _ZERO4 if tip_ref is None else np.ascontiguousarray(tip_ref, dtype=float),
+        tm,
+        alpha,
         int(n_sub),
         states,
         pc,
@@ -375,14 +388,31 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
     return msq, (hist if history else None)
 
 
-_ZERO4 = np.zeros(4)
+def _check_tip_mean(tip_mean, mean_rate, n_env: int):
+    alpha = float(mean_rate)
+    if not 0.0 <= alpha < 1.0:
+        raise ValueError(f"mean_rate={mean_rate!r} must be in [0, 1)")
+    if tip_mean is None:
+        if alpha > 0.0:
+            raise ValueError("mean_rate > 0 needs a tip_mean array to update")
+        return np.zeros((n_env, 2)), 0.0
+    if (not isinstance(tip_mean, np.ndarray) or tip_mean.dtype != np.float64 or tip_mean.shape != (n_env, 2)
+            or not tip_mean.flags.c_contiguous):
+        raise TypeError(f"tip_mean must be a C-contiguous float64 array of shape ({n_env}, 2)")
+    return tip_mean, alpha
+
+
+def mean_rate_for(time_constant: float, substep: float) -> float:
+    """Weight per substep of a running mean with ``time_constant`` s (0 for a fixed reference)."""
+    return 0.0 if time_constant <= 0.0 or not math.isfinite(time_constant) else -math.expm1(-substep / time_constant)
 
 
 #: fields of ``measure``'s output rows
 MEAS_FIELDS = (
     "relative_displacement",  # w_L - w_R at the platforms about the static value, m
     "relative_velocity",  # m/s
-    "tip_dynamic_left",  # m, about the static position under the current load
+    "tip_dynamic_left",  # m, about the static position under the current achieved load (not a
+    # vibration amplitude: it removes the quasi-static response to the load itself)
     "tip_dynamic_right",  # m
     "radial_load",  # total radial load on the damper, N
     "phase_sin",
@@ -467,9 +497,9 @@ def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc
 
 
 @numba.njit(cache=True)
-def _advance_measure(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, states, pcmd, exc,
+def _advance_measure(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc,
                      msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs):
-    _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_sub, states, pcmd, exc, msq,
+    _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc, msq,
              np.empty((0, 0, 0)))
     _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc, out, oidx, oscale, ooff, obs)
     worst = 0.0
@@ -482,17 +512,18 @@ def _advance_measure(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tref, n_su
     return worst
 
 
-def step_and_measure(model: DamperModel, states, command, exc, n_sub: int, msq, tip_ref, statics, meas,
-                     obs_map, obs):
+def step_and_measure(model: DamperModel, states, command, exc, n_sub: int, msq, tip_mean, mean_rate, statics,
+                     meas, obs_map, obs):
     """``advance`` then ``measure`` in one compiled call, without argument conversion (the
-    env's hot path). ``command`` (n_env,) and ``exc`` (n_env, 4) must be contiguous float64;
-    the tip measures go into ``msq`` (n_env, 4). Raises ``DivergenceError``."""
+    env's hot path). ``command`` (n_env,), ``exc`` (n_env, 4) and ``tip_mean`` (n_env, 2, see
+    ``advance``) must be contiguous float64; the tip measures go into ``msq`` (n_env, 4).
+    Raises ``DivergenceError``."""
     sc = model.scenario
     wl, _, wr, _ = model.platform_dofs
     worst = _advance_measure(
         model.phi, model.gap_matrix, model.work_rows, model.dissipation_forms,
         model.contact_stiffness, model.contact_damping, sc.damper.friction_coefficient,
-        model.substep, model.n_dof, model.tip_dofs[0], model.tip_dofs[1], tip_ref, n_sub,
+        model.substep, model.n_dof, model.tip_dofs[0], model.tip_dofs[1], tip_mean, float(mean_rate), n_sub,
         states, command, exc, msq, model.mass, model.stiffness, wl, wr,
         float(model.const_force[model.radial_dof]), statics, meas, *obs_map, obs,
     )
