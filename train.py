@@ -1,233 +1,169 @@
-"""Train an SB3 agent on damper_env/SemiActiveDamper-v0.
+"""Train an SB3 agent on a damper_env env (default damper_env/SemiActiveDamper-v0).
 
-    python train.py --algo sac                 # the main job (defaults: about 12 min on 2 CPU cores)
+    python train.py --algo sac                 # the main job (defaults: about 11 min on 2 CPU cores)
     python train.py --algo ppo --seed 3 --total-timesteps 50000
     python train.py --algo td3 --env-kwargs damper_mass=0.1 --hyperparams learning_rate=3e-4
+    python train.py --algo sac --seeds 0-9     # ten seeds as Ray tasks (embedded Ray, or --ray-address)
 
-Hyperparameters come from ``agents/hyperparams/{algo}.yml`` (rl-baselines3-zoo format);
-``--hyperparams k=v`` overrides them. Output goes to
-``{log-dir}/{algo}/SemiActiveDamper-v0_seed{seed}_{timestamp}/``:
+Hyperparameters come from the entry of the env id in ``agents/hyperparams/{algo}.yml``
+(rl-baselines3-zoo format); ``--hyperparams k=v`` overrides them. ``k=v`` values are
+Python literals, ``true``/``false`` are booleans, anything else is a string. Output goes to
+``{log-dir}/{algo}/SemiActiveDamper-v0_seed{seed}_{timestamp}/`` (the env's short name):
 
-    model.zip            the final model (also written on Ctrl-C)
+    model.zip            the final model (also written on Ctrl-C, then exit code 130, and
+                         when training crashes, before the error is re-raised)
+    vecnormalize.pkl     the VecNormalize statistics, if the hyperparameters normalize
     best_model/          best_model.zip: the best periodic evaluation (8 fixed episodes); evaluate.py
                          reports both
-    config.yml           the exact configuration used (algo, seed, env kwargs, hyperparameters, versions)
+    config.yml           the exact configuration used (algo, seed, env kwargs, hyperparameters, versions,
+                         command line, git commit)
     checkpoints/         periodic checkpoints (CheckpointCallback)
     evaluations.npz      periodic evaluation results
     tb/                  TensorBoard logs (tensorboard --logdir logs)
     monitor.csv          training episode returns (VecMonitor)
+
+With --seeds, every seed writes such a folder, and {log-dir}/{algo}/seeds_summary_{timestamp}.json
+lists each seed's folder, wall time and status; the exit code is 1 if any seed failed, 130 on Ctrl-C.
+Bad arguments are refused before any run folder is created. Models and vecnormalize.pkl are
+pickles: load only files you trust.
 """
 
 from __future__ import annotations
 
 import argparse
-import ast
-import datetime as _dt
 import sys
-import time
-from pathlib import Path
 
-import numpy as np
-import yaml
+from agents.training import (  # noqa: F401  (re-exported: older code imports them from train)
+    ALGOS,
+    DEFAULT_ENV_ID,
+    HYPER_DIR,
+    MAX_SEED,
+    ConfigError,
+    build_model,
+    build_model_kwargs,
+    load_hyperparams,
+    make_envs,
+    parse_kv,
+)
+from agents.training import algo_class as _algo_class  # noqa: F401
 
-ALGOS = ("sac", "td3", "ppo")
-ENV_ID = "damper_env/SemiActiveDamper-v0"
-HYPER_DIR = Path(__file__).resolve().parent / "agents" / "hyperparams"
+ENV_ID = DEFAULT_ENV_ID
 
 
-def parse_kv(items, what: str) -> dict:
-    """Parse ``k=v`` pairs; values are Python literals when they parse as such."""
-    out = {}
-    for item in items or []:
-        if "=" not in item:
-            raise SystemExit(f"error: {what} entry {item!r} must look like key=value")
-        k, v = item.split("=", 1)
+def _int_at_least(low: int, high: int | None = None):
+    def parse(text: str) -> int:
+        allowed = f"an integer >= {low}" if high is None else f"an integer in [{low}, {high}]"
         try:
-            out[k] = ast.literal_eval(v)
-        except (ValueError, SyntaxError):
-            out[k] = v
-    return out
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must be {allowed}") from None
+        if value < low or (high is not None and value > high):
+            raise argparse.ArgumentTypeError(f"{value} is not allowed: it must be {allowed}")
+        return value
+
+    parse.__name__ = "int"
+    return parse
 
 
-def load_hyperparams(algo: str, overrides: dict) -> dict:
-    path = HYPER_DIR / f"{algo}.yml"
-    data = yaml.safe_load(path.read_text())
-    if ENV_ID not in data:
-        raise SystemExit(f"error: {path} has no entry for {ENV_ID}")
-    hp = dict(data[ENV_ID])
-    unknown_ok = set(hp) | {"policy_kwargs", "n_timesteps", "n_envs", "noise_type", "noise_std", "normalize",
-                            "env_kwargs"}
-    for k in overrides:
-        if k not in unknown_ok and not _is_algo_kwarg(algo, k):
-            raise SystemExit(f"error: unknown hyperparameter {k!r} for {algo}")
-    hp.update(overrides)
-    return hp
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must be a number > 0")
+    return value
 
 
-def _is_algo_kwarg(algo: str, name: str) -> bool:
-    import inspect
-
-    cls = _algo_class(algo)
-    return name in inspect.signature(cls.__init__).parameters
-
-
-def _algo_class(algo: str):
-    from stable_baselines3 import PPO, SAC, TD3
-
-    return {"sac": SAC, "td3": TD3, "ppo": PPO}[algo]
-
-
-def build_model_kwargs(algo: str, hp: dict, n_actions: int = 1) -> dict:
-    """Turn zoo-style hyperparameters into SB3 constructor kwargs."""
-    from stable_baselines3.common.noise import NormalActionNoise
-
-    kw = {k: v for k, v in hp.items()
-          if k not in ("n_timesteps", "n_envs", "noise_type", "noise_std", "policy", "normalize", "env_kwargs")}
-    for key in ("learning_rate", "clip_range"):
-        val = kw.get(key)
-        if isinstance(val, str) and val.startswith("lin_"):
-            start = float(val[4:])
-            kw[key] = lambda progress, start=start: progress * start  # zoo's linear schedule to 0
-    if isinstance(kw.get("policy_kwargs"), str):
-        kw["policy_kwargs"] = eval(kw["policy_kwargs"], {"dict": dict}, {})  # zoo stores it as a string
-    if hp.get("noise_type") == "normal":
-        kw["action_noise"] = NormalActionNoise(np.zeros(n_actions), hp.get("noise_std", 0.1) * np.ones(n_actions))
-    return kw
+def _seed_token(text: str) -> list[int]:
+    """``7`` or an inclusive range ``0-9``."""
+    allowed = f"a seed in [0, {MAX_SEED}] or a range A-B of them with A <= B"
+    a, sep, b = text.partition("-")
+    try:
+        lo = int(a)
+        hi = int(b) if sep else lo
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must be {allowed}") from None
+    if not (0 <= lo <= hi <= MAX_SEED):
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed: it must be {allowed}")
+    return list(range(lo, hi + 1))
 
 
-def make_envs(n_envs: int, seed: int, env_kwargs: dict, vec: str, evaluation: bool = False):
-    """Training VecEnv: the native batched adapter (default) or make_vec_env + Monitor.
-
-    The evaluation env replays the same episodes at every evaluation, so that the
-    learning curve compares like with like.
-    """
-    import damper_env  # noqa: F401  (registers the env)
-
-    if vec == "native":
-        from stable_baselines3.common.vec_env import VecMonitor
-
-        from damper_env.envs.vector import SB3VecEnv
-
-        return SB3VecEnv(num_envs=n_envs, seed=seed, reseed_on_reset=evaluation, **env_kwargs), VecMonitor
-    from stable_baselines3.common.env_util import make_vec_env
-
-    return make_vec_env(ENV_ID, n_envs=n_envs, seed=seed, env_kwargs=env_kwargs), None
+class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
+    pass
 
 
-def main(argv=None) -> Path:
-    ap = argparse.ArgumentParser(description="Train an SB3 agent on " + ENV_ID,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
-    ap.add_argument("--algo", choices=ALGOS, default="sac")
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--total-timesteps", type=int, default=None, help="default: n_timesteps of the YAML")
-    ap.add_argument("--n-envs", type=int, default=None, help="default: n_envs of the YAML")
-    ap.add_argument("--log-dir", default="logs")
-    ap.add_argument("--env-kwargs", nargs="*", default=[], metavar="K=V")
-    ap.add_argument("--hyperparams", nargs="*", default=[], metavar="K=V")
-    ap.add_argument("--device", default="cpu", help="torch device (default cpu: the nets are small)")
-    ap.add_argument("--eval-freq", type=int, default=20000, help="timesteps between evaluations")
-    ap.add_argument("--eval-episodes", type=int, default=8)
-    ap.add_argument("--checkpoint-freq", type=int, default=50000, help="timesteps between checkpoints")
+def build_parser() -> argparse.ArgumentParser:
+    from agents.training import env_ids
+
+    ap = argparse.ArgumentParser(description="Train an SB3 agent on a damper_env env",
+                                 formatter_class=_HelpFormatter, epilog=__doc__)
+    ap.add_argument("--algo", choices=ALGOS, default="sac", help="the SB3 algorithm")
+    ap.add_argument("--env", choices=env_ids(), default=DEFAULT_ENV_ID,
+                    help="env id to train on; also the key of the hyperparameter YAML entry")
+    seeds = ap.add_mutually_exclusive_group()
+    seeds.add_argument("--seed", type=_int_at_least(0, MAX_SEED), default=0,
+                       help="seed of the run (in-process, no Ray)")
+    seeds.add_argument("--seeds", nargs="+", type=_seed_token, default=None, metavar="S",
+                       help="several seeds, each a Ray task: a range A-B (inclusive), a list, or both (0-4 7 9)")
+    ap.add_argument("--ray-address", default=None, metavar="ADDR",
+                    help="with --seeds: the Ray cluster to connect to (HEAD:6379, or auto for `ray start` "
+                         "on this machine); by default an embedded local Ray instance")
+    ap.add_argument("--cpus-per-seed", type=_positive_float, default=1.0, help="with --seeds: CPUs per Ray task")
+    ap.add_argument("--total-timesteps", type=_int_at_least(1), default=None,
+                    help="training steps (None: the YAML's n_timesteps)")
+    ap.add_argument("--n-envs", type=_int_at_least(1), default=None,
+                    help="parallel training envs (None: the YAML's n_envs)")
+    ap.add_argument("--log-dir", default="logs", help="run folders go to LOG_DIR/ALGO/")
+    ap.add_argument("--env-kwargs", nargs="*", default=[], metavar="K=V",
+                    help="env arguments, on top of the YAML's env_kwargs")
+    ap.add_argument("--hyperparams", nargs="*", default=[], metavar="K=V",
+                    help="hyperparameters, on top of the YAML's")
+    ap.add_argument("--device", default="cpu", help="torch device (cpu: the nets are small)")
+    ap.add_argument("--eval-freq", type=_int_at_least(1), default=20000, help="timesteps between evaluations")
+    ap.add_argument("--eval-episodes", type=_int_at_least(1), default=8, help="episodes per evaluation")
+    ap.add_argument("--checkpoint-freq", type=_int_at_least(1), default=50000, help="timesteps between checkpoints")
     ap.add_argument("--vec-env", choices=("native", "dummy"), default="native",
                     help="native: batched physics (SB3VecEnv); dummy: make_vec_env of single envs")
-    ap.add_argument("--threads", type=int, default=1, help="torch threads (1 is fastest for small nets)")
+    ap.add_argument("--threads", type=_int_at_least(1), default=1, help="torch threads (1 is fastest for small nets)")
     ap.add_argument("--no-progress", action="store_true", help="disable the progress bar")
+    return ap
+
+
+def main(argv=None):
+    """A single run returns its run folder; ``--seeds`` returns the summary dict (or exits 1 / 130)."""
+    from agents import training
+
+    ap = build_parser()
     args = ap.parse_args(argv)
-
-    import torch
-    from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback, EvalCallback
-    from stable_baselines3.common.utils import set_random_seed
-
-    torch.set_num_threads(max(1, args.threads))
-    hp = load_hyperparams(args.algo, parse_kv(args.hyperparams, "--hyperparams"))
-    yaml_env_kwargs = hp.get("env_kwargs") or {}
-    if not isinstance(yaml_env_kwargs, dict):
-        raise SystemExit(f"error: env_kwargs in the {args.algo} hyperparameters must be a mapping, got {yaml_env_kwargs!r}")
-    # as in rl-zoo: env_kwargs of the YAML, then --env-kwargs on top
-    env_kwargs = {**yaml_env_kwargs, **parse_kv(args.env_kwargs, "--env-kwargs")}
-    n_envs = args.n_envs or int(hp.get("n_envs", 1))
-    if n_envs < 1:
-        raise SystemExit(f"error: --n-envs={n_envs} must be >= 1")
-    total = args.total_timesteps if args.total_timesteps is not None else int(hp["n_timesteps"])
-    if total < 1:
-        raise SystemExit(f"error: --total-timesteps={total} must be >= 1")
-
-    stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
-    base = Path(args.log_dir) / args.algo / f"SemiActiveDamper-v0_seed{args.seed}_{stamp}"
-    run_dir, k = base, 1
-    while run_dir.exists():
-        k += 1
-        run_dir = base.with_name(f"{base.name}-{k}")
-    run_dir.mkdir(parents=True)
-    set_random_seed(args.seed)
-
+    if args.seeds is None and args.ray_address is not None:
+        ap.error("--ray-address goes with --seeds (a single --seed runs in-process)")
     try:
-        venv, monitor = make_envs(n_envs, args.seed, env_kwargs, args.vec_env)
-    except (TypeError, ValueError) as err:
-        raise SystemExit(f"error: bad --env-kwargs: {err}") from None
-    if monitor is not None:
-        venv = monitor(venv, filename=str(run_dir / "monitor.csv"))
-    eval_env, eval_monitor = make_envs(2, args.seed + 10_000, env_kwargs, args.vec_env, evaluation=True)
-    if eval_monitor is not None:
-        eval_env = eval_monitor(eval_env)
-    norm = hp.get("normalize")
-    if norm:
-        from stable_baselines3.common.vec_env import VecNormalize
-
-        nkw = eval(norm, {}, {}) if isinstance(norm, str) else {}  # zoo stores it as a string
-        venv = VecNormalize(venv, **nkw)
-        eval_env = VecNormalize(eval_env, training=False, norm_reward=False,
-                                **{k: v for k, v in nkw.items() if k != "norm_reward"})
-
-    import stable_baselines3
-
-    import damper_env
-
-    cls = _algo_class(args.algo)
-    kw = build_model_kwargs(args.algo, hp)
-    config = {
-        "algo": args.algo,
-        "env_id": ENV_ID,
-        "seed": args.seed,
-        "total_timesteps": total,
-        "n_envs": n_envs,
-        "vec_env": args.vec_env,
-        "env_kwargs": env_kwargs,
-        "hyperparams": hp,
-        "device": args.device,
-        "torch_threads": args.threads,
-        "versions": {"damper_env": damper_env.__version__, "stable_baselines3": stable_baselines3.__version__,
-                     "torch": str(torch.__version__), "python": sys.version.split()[0]},
-        "started": stamp,
-    }
-    (run_dir / "config.yml").write_text(yaml.safe_dump(config, sort_keys=False))
-    model = cls(hp.get("policy", "MlpPolicy"), venv, seed=args.seed, device=args.device,
-                tensorboard_log=str(run_dir / "tb"), verbose=0, **kw)
-    per_env = lambda steps: max(1, steps // n_envs)  # noqa: E731  callbacks count vec steps
-    callbacks = CallbackList([
-        CheckpointCallback(per_env(args.checkpoint_freq), str(run_dir / "checkpoints"), name_prefix="model"),
-        EvalCallback(eval_env, n_eval_episodes=args.eval_episodes, eval_freq=per_env(args.eval_freq),
-                     best_model_save_path=str(run_dir / "best_model"), log_path=str(run_dir), deterministic=True,
-                     verbose=0),
-    ])
-    print(f"training {args.algo} for {total} steps with {n_envs} envs; writing to {run_dir}")
-    t0 = time.time()
-    interrupted = False
-    try:
-        model.learn(total_timesteps=total, callback=callbacks, progress_bar=not args.no_progress,
-                    tb_log_name=args.algo)
-    except KeyboardInterrupt:
-        interrupted = True
-        print("\ninterrupted: saving the model before exiting")
-    wall = time.time() - t0
-    model.save(run_dir / "model.zip")
-    if norm:
-        venv.save(str(run_dir / "vecnormalize.pkl"))
-    config.update({"wall_time_s": round(wall, 1), "timesteps_done": int(model.num_timesteps),
-                   "interrupted": interrupted})
-    (run_dir / "config.yml").write_text(yaml.safe_dump(config, sort_keys=False))
-    print(f"saved {run_dir / 'model.zip'} ({model.num_timesteps} steps, {wall / 60:.1f} min); config in {run_dir / 'config.yml'}")
-    return run_dir
+        kwargs = dict(algo=args.algo, env_id=args.env, total_timesteps=args.total_timesteps, n_envs=args.n_envs,
+                      log_dir=args.log_dir, env_kwargs=parse_kv(args.env_kwargs, "--env-kwargs"),
+                      hyperparams=parse_kv(args.hyperparams, "--hyperparams"), device=args.device,
+                      eval_freq=args.eval_freq, eval_episodes=args.eval_episodes,
+                      checkpoint_freq=args.checkpoint_freq, vec_env=args.vec_env, threads=args.threads,
+                      progress=not args.no_progress,
+                      command=[sys.argv[0], *argv] if argv is not None else list(sys.argv))
+        if args.seeds is None:
+            try:
+                return training.train_one(seed=args.seed, **kwargs)
+            except KeyboardInterrupt:
+                raise SystemExit(130) from None
+        seeds = [s for token in args.seeds for s in token]
+        dup = sorted({s for s in seeds if seeds.count(s) > 1})
+        if dup:
+            ap.error(f"--seeds: seed {dup[0]} is given more than once")
+        summary = training.train_many(seeds, address=args.ray_address, cpus_per_seed=args.cpus_per_seed, **kwargs)
+    except ConfigError as err:
+        raise SystemExit(f"error: {err}") from None
+    statuses = {e["status"] for e in summary["seeds"]}
+    if "interrupted" in statuses:
+        raise SystemExit(130)
+    if "failed" in statuses:
+        raise SystemExit(1)
+    return summary
 
 
 if __name__ == "__main__":
