@@ -16,7 +16,6 @@ grid.
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
@@ -119,15 +118,12 @@ def centrifugal_load_per_kg(env_kwargs=None) -> float:
 
 
 def _root_stress_coefficients(venv: DamperVectorEnv):
-    """Root bending stress per (w1, psi1) of each blade: sigma = M c / I (Pa per m, rad)."""
-    from damper_env.physics.beam import element_matrices
+    """Root bending stress per (w1, psi1) of each blade: sigma = M c / I (Pa per m, rad).
 
-    sc = venv.model.scenario
-    b = sc.beam
-    ke = element_matrices(b, b.length / sc.n_elements)[1]
-    # reaction moment at the clamped node 0 from the first element: ke[1, 2:4] @ (w1, psi1)
-    half_thickness = 0.5 * math.sqrt(12.0 * b.second_moment / b.area)
-    return ke[1, 2:4] * half_thickness / b.second_moment
+    A thin wrapper of ``damper_env.envs.per_cycle.root_stress_coefficients``."""
+    from damper_env.envs.per_cycle import root_stress_coefficients
+
+    return root_stress_coefficients(venv.model.scenario)
 
 
 def run_frequency_response(venv: DamperVectorEnv, freqs, policy, settings: EvalSettings, name: str,
