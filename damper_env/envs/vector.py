@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from typing import Any
 
 import numpy as np
@@ -10,7 +11,15 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from .semi_active import DamperSim, _check_action, _obs_space, _reset_options, make_config
+from .semi_active import (
+    DamperSim,
+    SemiActiveDamperEnv,
+    _check_action,
+    _obs_space,
+    _reset_options,
+    check_bool,
+    make_config,
+)
 
 __all__ = ["DamperVectorEnv", "SB3VecEnv", "DEFAULT_MAX_EPISODE_STEPS"]
 
@@ -146,87 +155,222 @@ except ImportError:  # pragma: no cover
     _SB3VecEnv = object
 
 
+#: attributes the adapter keeps per sub-env: ``get_attr``/``set_attr`` honour ``indices``
+PER_ENV_ATTRS = ("max_episode_steps", "np_random")
+#: methods of ``DamperVectorEnv`` whose first argument is a sub-env index
+INDEX_METHODS = ("reset_index",)
+_NO_LIMIT = np.iinfo(np.int64).max
+_RESET_KEYS = ("excitation_frequency", "start")
+
+
+def _check_max_steps(value):
+    if value is not None and (isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer))
+                              or value < 1):
+        raise ValueError(f"max_episode_steps={value!r} must be a positive integer or None")
+    return None if value is None else int(value)
+
+
+def _split_infos(batch: dict, n: int) -> list[dict]:
+    """Per-env dicts of a batched info dict (1-D arrays to floats, rows to arrays; nested dicts too)."""
+    keys, cols = list(batch), []
+    for val in batch.values():
+        if isinstance(val, dict):
+            cols.append(_split_infos(val, n))
+        elif val.ndim == 1:
+            cols.append(val.tolist())
+        else:
+            cols.append(list(val))  # row views of a fresh array
+    return [dict(zip(keys, row)) for row in zip(*cols)]
+
+
 class SB3VecEnv(_SB3VecEnv):
     """Stable-Baselines3 ``VecEnv`` over the batched physics of ``DamperVectorEnv``.
 
     SB3 does not consume a Gymnasium ``VectorEnv``; this adapter follows SB3's own
-    conventions: a sub-env that ends is reset at once, its last observation goes into
-    ``info["terminal_observation"]``, and ``info["TimeLimit.truncated"]`` marks a time-limit
-    end. ``reseed_on_reset=True`` reseeds with ``seed`` at every ``reset()`` so that an
-    evaluation env replays the same episodes. Other keyword arguments are those of
-    ``DamperVectorEnv``.
+    conventions, as its ``DummyVecEnv`` of single envs does: a sub-env that ends is reset at
+    once, its last observation goes into ``info["terminal_observation"]``,
+    ``info["TimeLimit.truncated"]`` marks a time-limit end, each step's info of a sub-env
+    carries the same keys as the single env's (time, tips, forces, loads, energy, reward
+    terms), seeds (``seed`` or ``seed()``) and ``set_options`` are used at the next
+    ``reset()`` only. ``reseed_on_reset=True`` reseeds with ``seed`` at every ``reset()`` so
+    that an evaluation env replays the same episodes. ``render_mode="rgb_array"`` makes
+    ``get_images()`` return one frame per sub-env and ``render()`` their tiling (so SB3's
+    ``VecVideoRecorder`` works; ``render()`` without it warns and returns None, as in SB3,
+    while ``get_images()`` draws the frames in any mode). Other keyword arguments are those of ``DamperVectorEnv``.
+
+    All sub-envs share one batched ``DamperVectorEnv`` (``self.venv``), so the helpers
+    differ from ``DummyVecEnv`` where a per-env object does not exist:
+
+    * ``get_attr(name, indices)``: ``max_episode_steps`` and ``np_random`` are per sub-env;
+      any other attribute is read from the shared ``DamperVectorEnv``, the same value for
+      each index. Unknown names raise ``AttributeError``, as in ``DummyVecEnv``.
+    * ``set_attr(name, value, indices)``: ``max_episode_steps`` is set for the given
+      sub-envs only; any other attribute is shared and can only be set for all sub-envs
+      (``indices=None`` or every index), else ``ValueError``.
+    * ``env_method(name, *args, indices, **kwargs)``: ``reset`` (seed, options) resets each
+      given sub-env and returns its ``(obs, info)``, like the single env's; ``render``
+      returns each given sub-env's frame; a method that takes a sub-env index
+      (``reset_index``) is called once per index as ``method(i, *args, **kwargs)``; any other
+      method of the shared env is called once, for all indices only, and its result is
+      returned for each index.
     """
 
-    def __init__(self, num_envs: int = 1, seed: int | None = None, reseed_on_reset: bool = False, **kwargs: Any):
-        self.venv = DamperVectorEnv(num_envs=num_envs, **kwargs)
-        super().__init__(num_envs, self.venv.single_observation_space, self.venv.single_action_space)
+    def __init__(self, num_envs: int = 1, seed: int | None = None, reseed_on_reset: bool = False,
+                 render_mode: str | None = None, **kwargs: Any):
+        reseed_on_reset = check_bool("reseed_on_reset", reseed_on_reset)
+        if seed is not None and (isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer))):
+            raise TypeError(f"seed={seed!r} must be an integer or None")
+        self.venv = DamperVectorEnv(num_envs=num_envs, render_mode=render_mode, **kwargs)
+        self._limits = np.full(self.venv.num_envs, _NO_LIMIT, dtype=np.int64)
+        if self.venv.max_episode_steps is not None:
+            self._limits[:] = self.venv.max_episode_steps
+        # SB3's base class reads render_mode through get_attr
+        super().__init__(self.venv.num_envs, self.venv.single_observation_space, self.venv.single_action_space)
+        self.metadata = {**self.metadata, "render_fps": SemiActiveDamperEnv.metadata["render_fps"]}
         self._seed = seed
         # an evaluation env replays the same episodes (frequencies, phases) at every reset
         self._fixed_seed = seed if reseed_on_reset else None
         self._actions = None
-        self.render_mode = None
 
     # SB3 API -----------------------------------------------------------------------
     def reset(self):
+        v = self.venv
         seeds = _seeds(self._seed, self.num_envs)
         for i, s in enumerate(seeds):
-            self.venv.reset_index(i, s if s is not None else None)
+            v.reset_index(i, s, self._options[i] or None)
         self._seed = self._fixed_seed  # seed once, as SB3's DummyVecEnv does, unless fixed
-        self.reset_infos = [{} for _ in range(self.num_envs)]
-        return self.venv.sim.observation()
+        self._reset_options()  # options too are used once, as in DummyVecEnv
+        n = self.num_envs
+        self.reset_infos = _split_infos(v._infos(np.zeros((n, 4)), np.zeros(n), np.zeros(n)), n)
+        return v.sim.observation()
 
     def seed(self, seed: int | None = None):
         self._seed = seed
         return _seeds(seed, self.num_envs)
+
+    def set_options(self, options: list[dict] | dict | None = None) -> None:
+        """Options for the next ``reset()`` only (one dict for all, or one per sub-env), as in SB3."""
+        if options is None or isinstance(options, dict):
+            opts = [options or {}] * self.num_envs
+        elif isinstance(options, (list, tuple)) and len(options) == self.num_envs:
+            opts = list(options)
+        else:
+            raise ValueError(
+                f"options={options!r} must be None, a dict, or a list of {self.num_envs} dicts (one per sub-env)"
+            )
+        for i, o in enumerate(opts):
+            if o is not None and not isinstance(o, dict):
+                raise TypeError(f"options[{i}]={o!r} must be a dict or None")
+            unknown = set(o or {}) - set(_RESET_KEYS)
+            if unknown:
+                raise TypeError(f"unknown reset option(s) {sorted(unknown)} in options[{i}]; known: {list(_RESET_KEYS)}")
+        self._options = [copy.deepcopy(dict(o or {})) for o in opts]
 
     def step_async(self, actions: np.ndarray) -> None:
         self._actions = actions
 
     def step_wait(self):
         v = self.venv
-        a = _check_action(self._actions, self.num_envs)
+        n = self.num_envs
+        a = _check_action(self._actions, n)
         msq = v.sim.step(a)
         reward, vib, eff = v.sim.rewards(msq, a)
         v.sim.last_action[:] = a
         v._elapsed += 1
         obs = v.sim.observation()
-        trunc = v._elapsed >= v.max_episode_steps if v.max_episode_steps else np.zeros(self.num_envs, bool)
-        infos = [
-            {"reward_vibration": float(vib[i]), "reward_effort": float(eff[i]),
-             "excitation_frequency": float(v.sim.frequency[i])}
-            for i in range(self.num_envs)
-        ]
-        for i in np.flatnonzero(trunc):
-            infos[i]["terminal_observation"] = obs[i].copy()
-            infos[i]["TimeLimit.truncated"] = True
-            v.reset_index(int(i))
+        trunc = v._elapsed >= self._limits
+        infos = _split_infos(v._infos(msq, vib, eff), n)
+        for i in range(n):
+            infos[i]["TimeLimit.truncated"] = bool(trunc[i])
         if trunc.any():
+            for i in np.flatnonzero(trunc):
+                i = int(i)
+                infos[i]["terminal_observation"] = obs[i].copy()
+                v.reset_index(i)
             obs = v.sim.observation()
+            fresh = _split_infos(v._infos(np.zeros((n, 4)), np.zeros(n), np.zeros(n)), n)
+            for i in np.flatnonzero(trunc):
+                self.reset_infos[int(i)] = fresh[int(i)]
         return obs, reward.astype(np.float32), trunc.copy(), infos
 
     def close(self) -> None:
-        pass
-
-    def get_attr(self, attr_name, indices=None):
-        return [getattr(self.venv, attr_name) for _ in self._idx(indices)]
-
-    def set_attr(self, attr_name, value, indices=None) -> None:
-        setattr(self.venv, attr_name, value)
-
-    def env_method(self, method_name, *args, indices=None, **kwargs):
-        return [getattr(self.venv, method_name)(*args, **kwargs) for _ in self._idx(indices)]
-
-    def env_is_wrapped(self, wrapper_class, indices=None):
-        return [False for _ in self._idx(indices)]
+        self.venv.close()
 
     def get_images(self):
+        """One rgb frame per sub-env. Drawn whatever the render_mode (``DummyVecEnv`` returns
+        Nones without ``rgb_array``); ``render()`` follows SB3 and needs ``render_mode="rgb_array"``."""
         from .render import draw_frame
 
         return [draw_frame(self.venv.sim, i) for i in range(self.num_envs)]
 
-    def _idx(self, indices):
+    def get_attr(self, attr_name, indices=None):
+        idx = self._idx(indices)
+        if attr_name == "max_episode_steps":
+            return [None if self._limits[i] == _NO_LIMIT else int(self._limits[i]) for i in idx]
+        if attr_name == "np_random":
+            return [self.venv._rngs[i] for i in idx]
+        value = getattr(self.venv, attr_name)
+        return [value for _ in idx]
+
+    def set_attr(self, attr_name, value, indices=None) -> None:
+        idx = self._idx(indices)
+        if attr_name == "max_episode_steps":
+            value = _check_max_steps(value)
+            self._limits[idx] = _NO_LIMIT if value is None else value
+            if len(set(self._limits.tolist())) == 1:  # keep the shared env's value in step
+                self.venv.max_episode_steps = value
+            return
+        if attr_name == "np_random":
+            for i in idx:
+                self.venv._rngs[i] = value
+            return
+        self._all_indices(idx, f"set_attr({attr_name!r}, ..., indices={indices!r})", attr_name)
+        setattr(self.venv, attr_name, value)
+
+    def env_method(self, method_name, *method_args, indices=None, **method_kwargs):
+        idx = self._idx(indices)
+        v = self.venv
+        if method_name == "reset":
+            out = []
+            for i in idx:
+                v.reset_index(i, *method_args, **method_kwargs)
+                n = v.num_envs
+                info = _split_infos(v._infos(np.zeros((n, 4)), np.zeros(n), np.zeros(n)), n)[i]
+                out.append((v.sim.observation()[i], info))
+            return out
+        if method_name == "render":
+            if method_args or method_kwargs:
+                raise TypeError("env_method('render') takes no arguments")
+            if self.render_mode != "rgb_array":
+                return [None for _ in idx]
+            from .render import draw_frame
+
+            return [draw_frame(v.sim, i) for i in idx]
+        method = getattr(v, method_name)
+        if method_name in INDEX_METHODS:
+            return [method(i, *method_args, **method_kwargs) for i in idx]
+        self._all_indices(idx, f"env_method({method_name!r}, indices={indices!r})", method_name)
+        result = method(*method_args, **method_kwargs)
+        return [result for _ in idx]
+
+    def env_is_wrapped(self, wrapper_class, indices=None):
+        return [False for _ in self._idx(indices)]
+
+    def _idx(self, indices) -> list[int]:
         if indices is None:
-            return range(self.num_envs)
-        if isinstance(indices, int):
-            return [indices]
-        return indices
+            return list(range(self.num_envs))
+        raw = [indices] if isinstance(indices, (int, np.integer)) else list(indices)
+        out = []
+        for i in raw:
+            if isinstance(i, (bool, np.bool_)) or not isinstance(i, (int, np.integer)) or not -self.num_envs <= i < self.num_envs:
+                raise IndexError(f"indices={indices!r}: each index must be an integer in [0, {self.num_envs})")
+            out.append(int(i) % self.num_envs)
+        return out
+
+    def _all_indices(self, idx: list[int], call: str, name: str) -> None:
+        if sorted(set(idx)) != list(range(self.num_envs)):
+            raise ValueError(
+                f"{call}: {name!r} belongs to the one DamperVectorEnv that all {self.num_envs} sub-envs share, "
+                f"so it can be set or called for all sub-envs only (indices=None); per-sub-env attributes: "
+                f"{list(PER_ENV_ATTRS)}, per-sub-env methods: {['reset', 'render', *INDEX_METHODS]}"
+            )

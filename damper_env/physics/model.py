@@ -58,6 +58,8 @@ up to the trapezoidal rule on the slider motion.
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import functools
 import math
 from dataclasses import dataclass
@@ -222,25 +224,6 @@ def assemble(sc: ScenarioParams):
     return M, K, C, G, kc, F, fc, pdofs, ud, vd, tips
 
 
-def _fine_integrals(A: np.ndarray, h: float):
-    """Step map and integrals of e^{At} over a short step ``h`` by Gauss quadrature.
-
-    Returns (Phi, J0 = int e^{At}, J1 = int t e^{At}, Je = int e^{-t/tau}... is added by
-    the caller). ``h`` must be small against the fastest rate of A so that the
-    integrand is smooth (checked by the caller through ``rate * h``).
-    """
-    xg, wg = np.polynomial.legendre.leggauss(8)
-    m = A.shape[0]
-    j0 = np.zeros((m, m))
-    j1 = np.zeros((m, m))
-    for x, w in zip(xg, wg):
-        t = 0.5 * (x + 1.0) * h
-        E = scipy.linalg.expm(A * t)
-        j0 += 0.5 * h * w * E
-        j1 += 0.5 * h * w * t * E
-    return scipy.linalg.expm(A * h), j0, j1
-
-
 def _level_matrices(A: np.ndarray, Q: np.ndarray, tau: float, h: float, levels: int):
     """Exact (Phi, J0, J1, Je, Xq) for steps h / 2**l, l = 0..levels.
 
@@ -254,13 +237,24 @@ def _level_matrices(A: np.ndarray, Q: np.ndarray, tau: float, h: float, levels: 
     rate = max(np.max(np.abs(np.linalg.eigvals(A))), 1.0 / tau, 1.0 / h)
     k = max(levels, int(math.ceil(math.log2(rate * h / 0.05))))
     s = h / 2**k
-    phi, j0, j1 = _fine_integrals(A, s)
-    _, je, _ = _fine_integrals(A - np.eye(A.shape[0]) / tau, s)
+    # One exponential per Gauss node, shared by the four integrals: e^{(A - I/tau)t} is
+    # e^{-t/tau} e^{At} since I commutes with A. (This once took 26 exponentials per
+    # combination instead of 9, for the same matrices up to round-off; the build time
+    # is dominated by them.)
     xg, wg = np.polynomial.legendre.leggauss(8)
+    m = A.shape[0]
+    j0 = np.zeros((m, m))
+    j1 = np.zeros((m, m))
+    je = np.zeros((m, m))
     xq = np.zeros_like(Q)
     for x, w in zip(xg, wg):
-        E = scipy.linalg.expm(A * (0.5 * (x + 1.0) * s))
+        t = 0.5 * (x + 1.0) * s
+        E = scipy.linalg.expm(A * t)
+        j0 += 0.5 * s * w * E
+        j1 += 0.5 * s * w * t * E
+        je += 0.5 * s * w * math.exp(-t / tau) * E
         xq += 0.5 * s * w * (E.T @ Q @ E)
+    phi = scipy.linalg.expm(A * s)
     out = {}
     for i in range(k, -1, -1):
         if i <= levels:
@@ -309,10 +303,66 @@ def _mode_matrix(base, Minv, G, kc, cc, mu, sl: int, sr: int, n: int, iz: int):
 LEVELS = 3
 
 
+# (get, set) thread-count functions of the OpenBLAS builds numpy and scipy ship
+_OPENBLAS_THREAD_FUNCS = (
+    ("scipy_openblas_get_num_threads64_", "scipy_openblas_set_num_threads64_"),
+    ("scipy_openblas_get_num_threads", "scipy_openblas_set_num_threads"),
+    ("openblas_get_num_threads64_", "openblas_set_num_threads64_"),
+    ("openblas_get_num_threads", "openblas_set_num_threads"),
+)
+
+
+@functools.lru_cache(maxsize=1)
+def _openblas_thread_controls() -> tuple:
+    """(get, set) ctypes functions of every OpenBLAS loaded in this process (Linux; else ())."""
+    try:
+        with open("/proc/self/maps") as f:
+            paths = sorted({ln.split(maxsplit=5)[5].strip() for ln in f
+                            if "openblas" in ln.lower() and len(ln.split(maxsplit=5)) == 6})
+    except OSError:
+        return ()
+    out = []
+    for path in paths:
+        try:
+            lib = ctypes.CDLL(path)
+        except OSError:
+            continue
+        for get_name, set_name in _OPENBLAS_THREAD_FUNCS:
+            get, set_ = getattr(lib, get_name, None), getattr(lib, set_name, None)
+            if get is not None and set_ is not None:
+                get.restype = ctypes.c_int
+                set_.argtypes = [ctypes.c_int]
+                out.append((get, set_))
+                break
+    return tuple(out)
+
+
+@contextlib.contextmanager
+def _single_blas_thread():
+    """Run the block with OpenBLAS on one thread, then restore its thread counts.
+
+    The build multiplies and exponentiates matrices of 60-300 rows, too small for
+    threaded BLAS: on 2 cores OpenBLAS's threads made the build 8x slower when the
+    machine was idle and up to 100x slower when other processes used the cores.
+    """
+    ctl = _openblas_thread_controls()
+    saved = [get() for get, _ in ctl]
+    for _, set_ in ctl:
+        set_(1)
+    try:
+        yield
+    finally:
+        for (_, set_), n in zip(ctl, saved):
+            set_(max(1, n))
+
+
 def build_model(scenario: ScenarioParams | None = None, substep: float = 5e-4) -> DamperModel:
     """Validate, assemble and discretise the model once for substep ``substep`` (s).
 
-    Results are cached on (scenario, substep): building takes about a second.
+    Results are cached on (scenario, substep). Building computes 16 x 9 matrix
+    exponentials and about 16 x 6 x 20 products of matrices of 8 n_elements + 11 rows;
+    single-threaded, on one core of the project's machine: 0.1 s at 6 elements, 0.4 s at
+    12, 1 s at 18 (see the env's docstring, Arguments, for the full table).
     """
     sc = scenario if scenario is not None else ScenarioParams()
     if not isinstance(sc, ScenarioParams):
@@ -323,6 +373,11 @@ def build_model(scenario: ScenarioParams | None = None, substep: float = 5e-4) -
 
 @functools.lru_cache(maxsize=32)
 def _build(sc: ScenarioParams, h: float) -> DamperModel:
+    with _single_blas_thread():
+        return _build_matrices(sc, h)
+
+
+def _build_matrices(sc: ScenarioParams, h: float) -> DamperModel:
     M, K, C, G, kc, F, fc, pdofs, ud, vd, tips = assemble(sc)
     n = M.shape[0]
     lay = Layout(n)

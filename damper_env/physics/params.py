@@ -14,9 +14,10 @@ Unit fixes of the seed
   a million times stiffer than steel. We use 2.11e11 Pa.
 * The "internal damping coefficient 2.5e-4 Ns/m" cannot be a viscous coefficient of a
   beam material; read as the retardation time of a Kelvin-Voigt material
-  (sigma = E (eps + eta * d eps/dt)) it is 2.5e-4 s, which gives a modal damping ratio
-  of eta * omega / 2 = 0.8 % at the first bending mode (about 30 Hz): a typical value
-  for a bladed disc, so we take it that way.
+  (sigma = E (eps + eta * d eps/dt)) it is 2.5e-4 s. The blades' damping matrix is then
+  C = eta * K, so every mode at omega has the damping ratio eta * omega / 2: 1.8 % at the
+  first bending mode of a blade (23.2 Hz with the damper removed), a typical value for
+  a bladed disc, so we take it that way.
 * "Amplitude of excitation 0.2 m" would be a base motion of 1/6 of the blade length;
   it is not physical for blade vibration and is not used. The excitation is a
   distributed aerodynamic load whose level is calibrated (see ``ExcitationParams``).
@@ -26,6 +27,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields
+
+import numpy as np
 
 __all__ = [
     "BeamParams",
@@ -45,15 +48,21 @@ def check_real(name: str, value, low=None, high=None, *, low_open=True, high_ope
 
     Raises ``ValueError`` naming the parameter, the value and the allowed range when the
     value is not a finite real number inside (low, high) (open or closed ends as given).
+    Strings (even numeric ones such as ``"5"``), bytes and booleans (Python or numpy) are
+    refused, so that a mistyped argument is never silently converted.
     """
     lo = "(" if low_open else "["
     hi = ")" if high_open else "]"
     rng = f"{lo}{'-inf' if low is None else low}, {'inf' if high is None else high}{hi}"
+    if isinstance(value, (str, bytes, bool, np.bool_, complex, np.complexfloating)):
+        raise ValueError(
+            f"{name}={value!r} is a {type(value).__name__}, not a real number; allowed range {rng}"
+        )
     try:
         x = float(value)
     except (TypeError, ValueError):
         raise ValueError(f"{name}={value!r} is not a real number; allowed range {rng}") from None
-    if isinstance(value, bool) or not math.isfinite(x):
+    if not math.isfinite(x):
         raise ValueError(f"{name}={value!r} must be a finite real number in {rng}")
     if low is not None and (x < low or (low_open and x == low)):
         raise ValueError(f"{name}={value!r} is outside the allowed range {rng}")
@@ -238,6 +247,12 @@ class ActuatorParams:
         _validate(self, {"time_constant": POS, "max_load": POS})
 
 
+#: largest Kelvin-Voigt retardation time accepted, s (damping ratio 0.73 at 23.2 Hz)
+MAX_MATERIAL_LOSS = 1.0e-2
+#: largest element count tried when looking for meshes with a node at the platform
+MAX_ELEMENT_SEARCH = 1000
+
+
 @dataclass(frozen=True)
 class ScenarioParams:
     """The whole default scenario: two identical blades, damper, excitation, actuator.
@@ -249,8 +264,11 @@ class ScenarioParams:
         actuator: semi-active actuator.
         n_elements: Timoshenko elements per blade (seed: 3 and 6; default 6).
         material_loss: Kelvin-Voigt retardation time eta, s (seed Table I's 2.5e-4);
-            material damping matrix C = eta * K of the blades.
-        band: excitation band (low, high), Hz, that covers the first bending resonance
+            material damping matrix C = eta * K of the blades, so a mode at omega has the
+            damping ratio eta * omega / 2 (1.8 % at the 23.2 Hz first bending mode).
+            Allowed [0, MAX_MATERIAL_LOSS] = [0, 0.01] s (0.01 s gives 73 % at 23.2 Hz,
+            far beyond any metal).
+        band: pair (low, high) with 0 < low < high, Hz, that covers the first bending resonance
             of the pair from free (no damper, 23.2 Hz) to stuck (damper stuck, 23.8 Hz
             in phase and 27.3 Hz out of phase): 22-29 Hz.
     """
@@ -268,10 +286,15 @@ class ScenarioParams:
             raise ValueError(
                 f"ScenarioParams.n_elements={self.n_elements!r} must be an integer >= 1"
             )
-        _validate(self, {"material_loss": NONNEG})
-        lo, hi = self.band
-        lo = check_real("ScenarioParams.band[0]", lo, 0.0, None)
-        hi = check_real("ScenarioParams.band[1]", hi, lo, None)
+        _validate(self, {"material_loss": (0.0, MAX_MATERIAL_LOSS, False, False)})
+        band = self.band
+        if isinstance(band, (str, bytes, dict)) or not hasattr(band, "__len__") or len(band) != 2:
+            raise ValueError(
+                f"ScenarioParams.band={band!r} must be a pair (lo, hi) of frequencies in Hz "
+                "with 0 < lo < hi"
+            )
+        lo = check_real("ScenarioParams.band[0]", band[0], 0.0, None)
+        hi = check_real("ScenarioParams.band[1]", band[1], lo, None)
         object.__setattr__(self, "band", (lo, hi))
         pos = self.damper.platform_position
         if pos >= self.beam.length:
@@ -281,10 +304,27 @@ class ScenarioParams:
         el = self.beam.length / self.n_elements
         k = pos / el
         if abs(k - round(k)) > 1e-9:
+            step = self.element_step()
+            hint = (f"n_elements must be a multiple of {step}" if step
+                    else f"no n_elements up to {MAX_ELEMENT_SEARCH} puts a node there")
             raise ValueError(
-                f"DamperParams.platform_position={pos!r} must fall on a node of the "
-                f"{self.n_elements}-element mesh (multiples of {el:g} m)"
+                f"n_elements={self.n_elements!r} does not put a mesh node at the platform "
+                f"(DamperParams.platform_position={pos!r} m on a {self.beam.length!r} m blade; "
+                f"nodes every {el:g} m): {hint}"
             )
+
+    def element_step(self) -> int | None:
+        """Smallest element count whose mesh has a node at the platform (its multiples do too).
+
+        The platform sits at ``platform_position`` from the root; an n-element mesh has a
+        node there iff n * platform_position / length is an integer. None if no count up to
+        ``MAX_ELEMENT_SEARCH`` does.
+        """
+        frac = self.damper.platform_position / self.beam.length
+        for n in range(1, MAX_ELEMENT_SEARCH + 1):
+            if abs(n * frac - round(n * frac)) <= 1e-9 * max(1.0, n * frac):
+                return n
+        return None
 
     @property
     def platform_node(self) -> int:
