@@ -24,3 +24,28 @@ damper_env/SemiActiveDamper-v0:
   ent_coef: 'auto'
   use_sde: True
   policy_kwargs: "dict(net_arch=[64, 64])"
+
+# Per-cycle formulation (damper_env/SemiActiveDamperCycle-v0, damper_env/envs/per_cycle.py):
+# one decision per excitation cycle sets the load's mean and 1x/2x harmonics; 48 decisions
+# per episode. gamma = 0.95 per cycle is a horizon of about 20 cycles, the order of the 1 s
+# settling time. Seed 0, 20k decisions: band peak -12.0 % against the 0.2 kg passive optimum
+# (untrained policy +8.9 %), 4.8 min of training on the shared 2-core machine (torch 1
+# thread, 70 decisions/s); with gSDE, 16k decisions: -11.2 %, no better, so no gSDE.
+# White noise here perturbs a whole cycle's load schedule, not single 1 ms samples.
+damper_env/SemiActiveDamperCycle-v0:
+  env_kwargs:
+    resonance_fraction: 0.5
+  n_timesteps: 20000
+  policy: 'MlpPolicy'
+  n_envs: 1
+  learning_rate: 1.0e-3
+  buffer_size: 100000
+  batch_size: 256
+  learning_starts: 1000
+  gamma: 0.95
+  tau: 0.005
+  train_freq: 1
+  gradient_steps: 1
+  ent_coef: 'auto'
+  use_sde: False
+  policy_kwargs: "dict(net_arch=[64, 64])"

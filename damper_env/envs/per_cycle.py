@@ -147,7 +147,7 @@ class SemiActiveDamperCycleEnv(gym.Env):
     ignored (the damper carries its own centrifugal load).
 
     ## Observation Space
-    ``Box(low, high, (17,), float32)`` for H = 2 (``12 + 2 H`` in general). All harmonic
+    ``Box(low, high, (17,), float32)`` for H = 2 (``13 + 2 H`` in general). All harmonic
     features are over the last cycle [t_j, t_j+1] (theta from 2 pi j to 2 pi (j + 1)),
     from the 1 ms samples with the trapezoidal rule cut at the exact wrap times
     (``cycle_weights``): for a signal x with cycle mean m,
@@ -163,8 +163,8 @@ class SemiActiveDamperCycleEnv(gym.Env):
     | 6-7 | right tip, 2x cos, sin | m / TIP_REF | +-4e4 |
     | 8-9 | platform relative displacement w_L - w_R (obs 0 of the 1 ms env), 1x cos, sin | m / PLATFORM_REF (1e-4 m) | +-4e4 |
     | 10 | cycle mean of the achieved total radial load (obs 4 of the 1 ms env) | 2 P / P_max - 1 | [-1, 1] |
-    | 11 to 11 + 2H | previous action (the reset's: the passive load's ``a0``, zero harmonics) | as the action | [-1, 1] |
-    | 12 + 2H - 1 | excitation frequency (obs 7 of the 1 ms env) | band mapped to [-1, 1] | as obs 7 |
+    | 11 to 11 + 2H (11-15) | previous action (the reset's: the passive load's ``a0``, zero harmonics) | as the action | [-1, 1] |
+    | 12 + 2H (16) | excitation frequency (obs 7 of the 1 ms env) | band mapped to [-1, 1] | as obs 7 |
 
     The bounds hold provably: the weights are non-negative and sum to T, so
     ``|a_h| <= 2 max |x - m| <= 4 max |x|``, and a cycle in which a scaled tip or platform
@@ -178,8 +178,9 @@ class SemiActiveDamperCycleEnv(gym.Env):
     blade sampled every 1 ms (trapezoidal rule as above) and m its cycle mean. In steady
     harmonic motion of amplitudes X_L, X_R this is ``-(X_L^2 + X_R^2) / (2 TIP_REF^2)``,
     the scale of the 1 ms env's per-step reward (-2 or so for the passive optimum at
-    resonance); higher harmonics count with their mean square. The quadrature error on a
-    harmonic at f is about (2 pi f * 1 ms)^2 / 12, under 0.2 % in the band.
+    resonance); higher harmonics count with their mean square. Against the frequency-domain solution
+    of the stuck, load-modulated pair (``tests/envs/test_per_cycle.py``) the steady reward
+    is within 1e-5 and the 1x features within 3e-5 of the amplitude.
     ``effort = -effort_weight * sum_i (a_i - a_prev_i)^2`` (default weight 0). Both terms
     are in ``info`` (``reward_vibration``, ``reward_effort``).
 

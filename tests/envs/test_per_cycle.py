@@ -92,11 +92,14 @@ def responses():
     }
 
 
-@pytest.mark.parametrize("pair", ["passive", "constant", "sync"])
-def test_cycle_evaluation_matches_the_1ms_evaluation(responses, pair):
+@pytest.mark.parametrize("pair, rtol", [("passive", 0.01), ("constant", 0.01), ("sync", 0.015)])
+def test_cycle_evaluation_matches_the_1ms_evaluation(responses, pair, rtol):
+    """Same physics, same 1 ms instants; the runs differ in the excitation phase at the start
+    (drawn there, 0 here), so the transient after the switch from the passive load differs:
+    measured 0.16 % (passive) and 0.8 % (synchronous law) at most."""
     a, b = responses[f"{pair}_1ms"], responses[f"{pair}_cycle"]
-    np.testing.assert_allclose(b.tip_amplitude_lr, a.tip_amplitude_lr, rtol=0.01)
-    np.testing.assert_allclose(b.root_stress, a.root_stress, rtol=0.01)
+    np.testing.assert_allclose(b.tip_amplitude_lr, a.tip_amplitude_lr, rtol=rtol)
+    np.testing.assert_allclose(b.root_stress, a.root_stress, rtol=rtol)
     # different windows (whole cycles here, 1 s there): per-cycle rates agree to a few %
     fa, fb = a.friction_energy_per_cycle.sum(1), b.friction_energy_per_cycle.sum(1)
     assert fa.max() > 0.01  # J per cycle: the damper slips somewhere on the grid
@@ -154,12 +157,12 @@ def test_reward_and_features_against_the_frequency_domain_solution(f):
     assert stuck
     X = _tip_phasors(env.model, f)
     exact = -(np.abs(X) ** 2).sum() / (2 * TIP_REF**2)
-    assert np.mean(rewards) == pytest.approx(exact, rel=0.01)
+    assert np.mean(rewards) == pytest.approx(exact, rel=2e-3)  # measured: 1e-5
     # 1x features: x = a cos theta + b sin theta = Re(X e^{i theta}): a = Re X, b = -Im X
     o = np.mean(obs_hist, axis=0)
     expect = np.array([X[0].real, -X[0].imag, X[1].real, -X[1].imag]) / TIP_REF
-    np.testing.assert_allclose(o[:4], expect, atol=0.01 * np.abs(X).max() / TIP_REF)
-    assert np.abs(o[4:8]).max() < 0.01 * np.abs(X).max() / TIP_REF  # no 2x response of a linear system
+    np.testing.assert_allclose(o[:4], expect, atol=2e-3 * np.abs(X).max() / TIP_REF)  # measured: 3e-5
+    assert np.abs(o[4:8]).max() < 2e-3 * np.abs(X).max() / TIP_REF  # no 2x response of a linear system
 
 
 # -------------------------------------------------------------------- phase lock
@@ -194,6 +197,8 @@ def test_decisions_stay_locked_to_the_engine_order_phase(f):
 def test_observations_stay_in_the_declared_space_under_extreme_actions(kwargs):
     env = make(**kwargs)
     space = env.observation_space
+    h = kwargs.get("harmonics", 2)
+    assert space.shape == (13 + 2 * h,) and env.action_space.shape == (1 + 2 * h,)
     obs, _ = env.reset(seed=0)
     assert space.contains(obs)
     n = env.action_space.shape[0]
