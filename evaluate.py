@@ -5,12 +5,22 @@
     python evaluate.py --models logs/sac/*/model.zip --out results/
     python evaluate.py --quick              # small grid and short runs (smoke test)
 
-Metric: the steady-state tip amplitude (larger blade, (max - min)/2 over the last second
-of a 3 s run started from the passive steady state) and the root bending stress
-amplitude, at each frequency of a grid across the band (0.2 Hz, 0.1 Hz through the
-resonance, plus out-of-band points never drawn in training). The band peak is the
-largest in-band amplitude; ``vs_passive_optimum_pct`` is its change against the best of
-nine passive masses over 0.1-0.5 kg (negative is better).
+Metric: the steady-state tip amplitude (larger blade, half the peak-to-peak of the
+absolute tip displacement ``info["tip_displacement"]`` over the last second of a 3 s run
+started from the passive steady state) and the root bending stress amplitude, at each
+frequency of a grid across the band (0.2 Hz, 0.1 Hz through the resonance, plus
+out-of-band points never drawn in training). The band peak is the largest in-band
+amplitude; ``vs_passive_optimum_pct`` is its change against the best of nine passive
+masses over 0.1-0.5 kg (negative is better).
+
+Every model is evaluated in the physics it was trained in (its run's env_kwargs), and the
+baselines are computed in that same physics; models trained in different physics are
+refused together (evaluate them in separate calls). A run's ``vecnormalize.pkl`` is
+loaded where it exists. Groups of seeds get the interquartile mean (IQM) with a 95 %
+bootstrap CI, the per-seed values and the worst seed; ``untrained_sac`` is the SAC
+group's initial (untrained) policy for the same seeds and config.
+
+Models are pickles: load only files you trust.
 
 Writes to ``--out`` (default ``results/``): ``summary.json``, ``summary.csv``,
 ``frequency_response.csv`` and PNG plots (frequency responses, band peaks, time
@@ -21,7 +31,9 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -29,26 +41,56 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from agents.controllers import CLASSICAL_LAWS, PolicyController
-from agents.evaluation import (
-    PASSIVE_MASSES,
-    EvalSettings,
-    evaluate_controller,
-    frequency_grid,
-    passive_sweep,
-    scheduled_oracle,
-)
-from agents.tuning import TUNED_PATH, load_tuned
-
 ALGOS = ("sac", "td3", "ppo")
+#: env arguments that set the physics (and actuator) the baselines must share with the agents;
+#: the others (frequency draw, start, observation extras, feedforward) shape training only
+PHYSICS_KEYS = ("damper_mass", "excitation_amplitude", "n_elements", "actuation", "physics")
+#: env arguments that the evaluation protocol fixes for every design
+PROTOCOL_KEYS = ("excitation_frequency", "resonance_fraction", "start", "warmup")
 
 
-def find_models(log_dir: Path) -> list[Path]:
-    """Newest batch of runs per algorithm under ``log_dir``: the newest run and every
-    other run of that algorithm with the same config apart from the seed."""
+class EvalError(SystemExit):
+    """A user error, reported as one line before anything long runs."""
+
+    def __init__(self, msg: str):
+        super().__init__(f"error: {msg}")
+
+
+def _load_config(run_dir: Path) -> dict:
+    p = run_dir / "config.yml"
+    if not p.exists():
+        return {}
+    try:
+        data = yaml.safe_load(p.read_text())
+    except yaml.YAMLError as err:
+        raise EvalError(f"{p} is not valid YAML: {err}") from None
+    return data if isinstance(data, dict) else {}
+
+
+def _run_dir(path: Path) -> Path:
+    return path.parent.parent if path.parent.name == "best_model" else path.parent
+
+
+def _complete(run_dir: Path) -> bool:
+    """A run that finished its budget (not interrupted, not crashed mid-way)."""
+    c = _load_config(run_dir)
+    if c.get("interrupted") or c.get("failed"):
+        return False
+    done, total = c.get("timesteps_done"), c.get("total_timesteps")
+    return done is not None and (total is None or done >= total)
+
+
+def find_models(log_dir: Path, report=print) -> list[Path]:
+    """Newest batch of complete runs per algorithm under ``log_dir``: the newest run and
+    every other run of that algorithm with the same config apart from the seed. Runs that
+    were interrupted or did not finish are skipped, with a note."""
     found = []
     for algo in ALGOS:
         runs = sorted((log_dir / algo).glob("*/model.zip"), key=lambda p: p.stat().st_mtime)
+        skipped = [r for r in runs if not _complete(r.parent)]
+        for r in skipped:
+            report(f"note: skipping {r.parent} (interrupted or unfinished; pass it with --models to evaluate it)")
+        runs = [r for r in runs if _complete(r.parent)]
         if not runs:
             continue
         newest = runs[-1]
@@ -65,15 +107,10 @@ def find_models(log_dir: Path) -> list[Path]:
     return found
 
 
-def _load_config(run_dir: Path) -> dict:
-    p = run_dir / "config.yml"
-    return yaml.safe_load(p.read_text()) if p.exists() else {}
-
-
 def _config_key(run_dir: Path):
     """The effective training configuration (the YAML's env_kwargs count once, merged into env_kwargs)."""
     c = _load_config(run_dir)
-    key = {k: c.get(k) for k in ("algo", "total_timesteps", "n_envs", "env_kwargs", "hyperparams")}
+    key = {k: c.get(k) for k in ("algo", "env_id", "total_timesteps", "n_envs", "env_kwargs", "hyperparams")}
     if isinstance(key["hyperparams"], dict):
         key["hyperparams"] = {k: v for k, v in key["hyperparams"].items() if k != "env_kwargs"}
     return json.dumps(key, sort_keys=True, default=str)
@@ -83,21 +120,107 @@ def _seed(run_dir: Path):
     return _load_config(run_dir).get("seed")
 
 
-def load_model(path: Path):
-    from stable_baselines3 import PPO, SAC, TD3
+def physics_kwargs(env_kwargs: dict) -> dict:
+    """The part of a run's env arguments that sets the physics the baselines must share."""
+    return {k: env_kwargs[k] for k in PHYSICS_KEYS if k in env_kwargs}
 
-    path = Path(path)
-    if path.is_dir():
-        path = path / "model.zip"
-    if not path.exists():
-        raise SystemExit(f"error: model {path} does not exist")
-    run_dir = path.parent.parent if path.parent.name == "best_model" else path.parent
+
+def agent_kwargs(env_kwargs: dict) -> dict:
+    """A run's env arguments for the evaluation: all but those the protocol fixes."""
+    return {k: v for k, v in env_kwargs.items() if k not in PROTOCOL_KEYS}
+
+
+def physics_identity(env_kwargs: dict):
+    """What two physics configurations must share to be the same: the validated scenario
+    and the actuation mode (so that damper_mass=0.2 and no damper_mass compare equal)."""
+    from damper_env.envs.semi_active import make_config
+
+    try:
+        cfg = make_config(**physics_kwargs(env_kwargs))
+    except (TypeError, ValueError) as err:
+        raise EvalError(f"env_kwargs {physics_kwargs(env_kwargs)!r}: {err}") from None
+    return (cfg.scenario, cfg.actuation)
+
+
+def _resolve_model_path(p: Path) -> Path:
+    if p.is_dir():
+        p = p / "model.zip"
+    if not p.exists():
+        raise EvalError(f"--models: {p} does not exist (give model .zip files or run folders holding model.zip)")
+    return p
+
+
+def check_model_file(path: Path) -> dict:
+    """Cheap checks of a model file and its run, before anything long runs; returns the run's config."""
+    import zipfile
+
+    if not zipfile.is_zipfile(path):
+        raise EvalError(f"--models: {path} is not an SB3 model (not a zip file)")
+    with zipfile.ZipFile(path) as z:
+        names = set(z.namelist())
+        if "data" not in names or "policy.pth" not in names:
+            raise EvalError(f"--models: {path} is not an SB3 model zip (needs 'data' and 'policy.pth'; has "
+                            f"{sorted(names)[:5]})")
+    run_dir = _run_dir(path)
     cfg = _load_config(run_dir)
     algo = cfg.get("algo") or next((a for a in ALGOS if a in str(path).lower()), None)
-    if algo is None:
-        raise SystemExit(f"error: cannot tell the algorithm of {path}; it needs a config.yml beside it")
-    cls = {"sac": SAC, "td3": TD3, "ppo": PPO}[algo]
-    return cls.load(str(path), device="cpu"), algo, cfg
+    if algo not in ALGOS:
+        raise EvalError(f"--models: cannot tell the algorithm of {path}; it needs the config.yml of its run beside it")
+    cfg = dict(cfg, algo=algo)
+    return cfg
+
+
+def load_model(path: Path, cfg: dict | None = None):
+    """(model, algo, config, VecNormalize or None) of a model file; raises EvalError on a bad file."""
+    from agents.training import algo_class
+
+    path = _resolve_model_path(Path(path))
+    cfg = cfg if cfg is not None else check_model_file(path)
+    algo = cfg["algo"]
+    try:
+        model = algo_class(algo).load(str(path), device="cpu")
+    except Exception as err:  # noqa: BLE001  a corrupt or foreign zip: report it in one line
+        raise EvalError(f"--models: {path} does not load as a {algo.upper()} model: {type(err).__name__}: {err}") from None
+    norm = None
+    vn_path = _run_dir(path) / "vecnormalize.pkl"
+    if vn_path.exists():
+        import pickle
+
+        with open(vn_path, "rb") as fh:
+            norm = pickle.load(fh)  # noqa: S301  trusted files only (README)
+        norm.training = False
+    return model, algo, cfg, norm
+
+
+def _check_spaces(path, model, env_kwargs):
+    from damper_env.envs.semi_active import SemiActiveDamperEnv
+
+    try:
+        env = SemiActiveDamperEnv(**agent_kwargs(env_kwargs))
+    except (TypeError, ValueError) as err:
+        raise EvalError(f"--models: {path}: its run's env_kwargs {env_kwargs!r} are refused by the env: {err}") from None
+    if model.observation_space.shape != env.observation_space.shape:
+        raise EvalError(f"--models: {path} expects observations of shape {model.observation_space.shape}, but its "
+                        f"env gives {env.observation_space.shape} (env_kwargs {env_kwargs!r})")
+    if model.action_space.shape != env.action_space.shape:
+        raise EvalError(f"--models: {path} acts with shape {model.action_space.shape}, the env takes "
+                        f"{env.action_space.shape}")
+
+
+def iqm_summary(values, seed: int = 0) -> dict:
+    """Interquartile mean, its 95 % bootstrap CI (``scipy.stats.bootstrap``, percentile, 10^4
+    resamples; one task, so the stratified bootstrap is the plain one), the worst value."""
+    from scipy import stats
+
+    x = np.asarray(values, float)
+    iqm = lambda v, axis=-1: stats.trim_mean(v, 0.25, axis=axis)  # noqa: E731
+    out = {"iqm": float(iqm(x)), "ci95": [float(x.min()), float(x.max())], "worst": float(x.max()),
+           "n": int(x.size)}
+    if x.size >= 3 and np.ptp(x) > 0:
+        res = stats.bootstrap((x,), iqm, confidence_level=0.95, n_resamples=10_000, method="percentile",
+                              random_state=seed)
+        out["ci95"] = [float(res.confidence_interval.low), float(res.confidence_interval.high)]
+    return out
 
 
 def _row(fr, ref_peak, ref_ms=None, **extra):
@@ -117,45 +240,170 @@ def _row(fr, ref_peak, ref_ms=None, **extra):
     }
 
 
+def _group_row(name, frs, ref, ref_ms, stress_ref):
+    peaks = np.array([fr.band_peak for fr in frs])
+    pct = 100.0 * (peaks / ref - 1.0)
+    ms_pct = np.array([100.0 * (np.mean(fr.tip_amplitude[fr.in_band] ** 2) / ref_ms - 1.0) for fr in frs])
+    stress_pct = np.array([100.0 * (fr.band_peak_stress / stress_ref - 1.0) for fr in frs])
+    s = iqm_summary(pct)
+    mean = float(peaks.mean())
+    return {
+        "name": name,
+        "band_peak_tip_amplitude_m": mean,
+        "vs_passive_optimum_pct": 100.0 * (mean / ref - 1.0),
+        "vs_passive_optimum_pct_iqm": s["iqm"],
+        "vs_passive_optimum_pct_ci95": s["ci95"],
+        "vs_passive_optimum_pct_per_seed": pct.tolist(),
+        "vs_passive_optimum_pct_worst": s["worst"],
+        "root_stress_vs_passive_optimum_pct_iqm": iqm_summary(stress_pct)["iqm"],
+        "band_peak_std_m": float(peaks.std(ddof=1)) if len(peaks) > 1 else 0.0,
+        "vs_passive_optimum_pct_std": float(100.0 * peaks.std(ddof=1) / ref) if len(peaks) > 1 else 0.0,
+        "band_peak_min_m": float(peaks.min()),
+        "band_peak_max_m": float(peaks.max()),
+        "n_models": len(frs),
+        "band_mean_square_vs_passive_optimum_pct": float(ms_pct.mean()),
+        "band_mean_square_vs_passive_optimum_pct_std": float(ms_pct.std(ddof=1)) if len(frs) > 1 else 0.0,
+        "band_peak_root_stress_pa": float(np.mean([fr.band_peak_stress for fr in frs])),
+        "params": {"models": [fr.params.get("model") for fr in frs], "seeds": [fr.params.get("seed") for fr in frs]},
+    }
+
+
+def _untrained_sac(cfg: dict, seed: int):
+    """The initial policy of the SAC run with config ``cfg`` and ``seed``: the same
+    hyperparameters, env arguments and seeding as its ``train.py`` run, no learning."""
+    from agents.training import build_model, load_hyperparams, make_envs
+
+    env_kwargs = cfg.get("env_kwargs") or {}
+    hp = cfg.get("hyperparams")
+    if not isinstance(hp, dict):
+        hp = load_hyperparams("sac", {})
+    venv, _ = make_envs(int(cfg.get("n_envs") or hp.get("n_envs", 1)), seed, env_kwargs, cfg.get("vec_env", "native"))
+    return build_model("sac", venv, seed, hp)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--models", nargs="*", default=None, help="model .zip files or run folders (default: newest under --log-dir)")
-    ap.add_argument("--log-dir", default="logs")
-    ap.add_argument("--out", default="results")
-    ap.add_argument("--quick", action="store_true", help="small grid and short runs, for smoke tests")
-    ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--models", nargs="*", default=None,
+                    help="model .zip files or run folders (default: the newest complete batch per algorithm under --log-dir)")
+    ap.add_argument("--log-dir", default="logs", help="where to look for runs when --models is not given (default: %(default)s)")
+    ap.add_argument("--out", default="results", help="output folder (default: %(default)s)")
+    ap.add_argument("--env-kwargs", nargs="*", default=[], metavar="K=V",
+                    help="physics of the baselines when no models are given (models bring their own; default: the default env)")
+    ap.add_argument("--quick", action="store_true", help="small grid (6 frequencies) and short runs, for smoke tests")
+    ap.add_argument("--duration", type=float, default=None,
+                    help="run length per frequency, s (default: 3, or 0.6 with --quick)")
+    ap.add_argument("--window", type=float, default=None,
+                    help="steady window at the end of each run, s (default: 1, or 0.25 with --quick)")
+    ap.add_argument("--no-untrained", action="store_true", help="skip the untrained_sac rows")
+    ap.add_argument("--no-plots", action="store_true", help="write tables only")
     args = ap.parse_args(argv)
+
+    t0 = time.time()
+    for flag, v in (("--duration", args.duration), ("--window", args.window)):
+        if v is not None and not (math.isfinite(v) and 0.0 < v <= 600.0):
+            raise EvalError(f"{flag}={v!r} must be a number of seconds in (0, 600]")
+    if args.duration is not None and args.window is not None and args.window > args.duration:
+        raise EvalError(f"--window={args.window} must not exceed --duration={args.duration}")
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise EvalError(f"--out {out} exists and is not a folder")
+    # ---- everything the user gave is checked before anything long runs
+    from agents.training import ConfigError, parse_kv
+
+    try:
+        cli_kwargs = parse_kv(args.env_kwargs, "--env-kwargs")
+    except ConfigError as err:
+        raise EvalError(str(err)) from None
+    if args.models is not None:
+        model_paths = [_resolve_model_path(Path(p)) for p in args.models]
+        if not model_paths:
+            raise EvalError("--models was given with no paths")
+    else:
+        model_paths = find_models(Path(args.log_dir))
+        if not model_paths:
+            print(f"no complete trained runs under {args.log_dir}/ (train one with `python train.py --algo sac`, or "
+                  "pass --models); evaluating the baselines only")
+    configs = [check_model_file(p) for p in model_paths]
 
     import torch
 
     torch.set_num_threads(1)
     from tqdm import tqdm
 
-    t0 = time.time()
-    out = Path(args.out)
+    from agents.controllers import CLASSICAL_LAWS, PolicyController
+    from agents.evaluation import (
+        PASSIVE_MASSES,
+        EvalSettings,
+        evaluate_controller,
+        frequency_grid,
+        passive_sweep,
+        scheduled_oracle,
+    )
+    from agents.tuning import TUNED_PATH, load_tuned, tuned_env_kwargs
+
+    loaded = []
+    for path, cfg in zip(model_paths, configs):
+        model, algo, cfg, norm = load_model(path, cfg)
+        _check_spaces(path, model, cfg.get("env_kwargs") or {})
+        loaded.append((path, model, algo, cfg, norm))
+    # ---- one physics for the agents and their baselines
+    physics = physics_kwargs(cli_kwargs)
+    if loaded:
+        ids = {}
+        for path, _, _, cfg, _ in loaded:
+            kw = physics_kwargs(cfg.get("env_kwargs") or {})
+            ids.setdefault(physics_identity(kw), (kw, []))[1].append(str(path))
+        if len(ids) > 1:
+            lines = "; ".join(f"{kw or 'default physics'}: {', '.join(ps)}" for kw, ps in ids.values())
+            raise EvalError("the models were trained in different physics, and baselines are computed in the agents' "
+                            f"own physics; evaluate each physics in its own call with --models. Groups: {lines}")
+        agent_physics = next(iter(ids.values()))[0]
+        if cli_kwargs and physics_identity(physics) != physics_identity(agent_physics):
+            raise EvalError(f"--env-kwargs {cli_kwargs!r} differ from the physics the models were trained in "
+                            f"({agent_physics or 'default'}); drop --env-kwargs to evaluate in the models' physics")
+        physics = agent_physics
+    else:
+        physics_identity(physics)  # validates
+    if set(cli_kwargs) - set(PHYSICS_KEYS):
+        raise EvalError(f"--env-kwargs: only the physics arguments {list(PHYSICS_KEYS)} apply to baselines; got "
+                        f"{sorted(set(cli_kwargs) - set(PHYSICS_KEYS))}")
+
     out.mkdir(parents=True, exist_ok=True)
     settings = EvalSettings.quick_settings() if args.quick else EvalSettings()
-    freqs, in_band = frequency_grid(quick=args.quick)
+    if args.duration is not None or args.window is not None:
+        settings = dataclasses.replace(settings, duration=args.duration or settings.duration,
+                                       window=args.window or settings.window)
+    from agents.evaluation import scenario_for
+
+    freqs, in_band = frequency_grid(scenario_for(physics).band, quick=args.quick)
     masses = (0.1, 0.2, 0.3, 0.5) if args.quick else PASSIVE_MASSES
     loads = None
     if args.quick:
-        loads = np.array([0.1, 0.2, 0.3, 0.5]) * (2 * np.pi * 50) ** 2 * 0.4
-    model_paths = [Path(p) for p in args.models] if args.models is not None else find_models(Path(args.log_dir))
+        from agents.evaluation import centrifugal_load_per_kg
+
+        loads = np.array([0.1, 0.2, 0.3, 0.5]) * centrifugal_load_per_kg(physics)
     tuned = load_tuned(TUNED_PATH)
+    tuned_here = physics_identity(tuned_env_kwargs(TUNED_PATH)) == physics_identity(physics)
+    if not tuned_here:
+        print(f"warning: the classical laws in {TUNED_PATH.name} were tuned in other physics "
+              f"({tuned_env_kwargs(TUNED_PATH) or 'default'}); their rows are marked tuned_in_this_physics=false "
+              "(re-tune with python -m agents.tuning)")
+    sac_runs = [(p, cfg) for p, _, algo, cfg, _ in loaded if algo == "sac" and p.name == "model.zip"]
+    untrained = [] if args.no_untrained else sac_runs
     n_oracle = len(loads) if loads is not None else 23
-    total = len(masses) + n_oracle + len(tuned) + len(model_paths)
+    total = len(masses) + n_oracle + len(tuned) + len(loaded) + len(untrained)
     bar = tqdm(total=total, desc="evaluating", unit="design")
 
-    sweep, best = passive_sweep(freqs, in_band, settings, masses, progress=lambda: bar.update(1))
+    sweep, best = passive_sweep(freqs, in_band, settings, masses, env_kwargs=physics, progress=lambda: bar.update(1))
     ref = best.band_peak
-    oracle, _ = scheduled_oracle(freqs, in_band, settings, loads, progress=lambda: bar.update(1))
+    oracle, _ = scheduled_oracle(freqs, in_band, settings, loads, env_kwargs=physics, progress=lambda: bar.update(1))
     laws = {}
     for name, p in tuned.items():
-        laws[name] = evaluate_controller(CLASSICAL_LAWS[name](**p), freqs, in_band, settings)
+        laws[name] = evaluate_controller(CLASSICAL_LAWS[name](**p), freqs, in_band, settings, physics)
+        laws[name].params = dict(laws[name].params, tuned_in_this_physics=bool(tuned_here))
         bar.update(1)
     agents = []
-    for path in model_paths:
-        model, algo, cfg = load_model(path)
+    for path, model, algo, cfg, norm in loaded:
         seed = cfg.get("seed")
         name = f"{algo}_seed{seed}" if seed is not None else f"{algo}_{path.parent.name}"
         group = algo
@@ -165,10 +413,22 @@ def main(argv=None):
         elif path.name != "model.zip":
             name += f"_{path.stem}"
             group = f"{algo}_{path.stem}"
-        env_kwargs = cfg.get("env_kwargs") or {}
-        fr = evaluate_controller(PolicyController(model, name), freqs, in_band, settings, env_kwargs)
-        fr.params = {"model": str(path), "algo": algo, "seed": seed}
+        env_kwargs = agent_kwargs(cfg.get("env_kwargs") or {})
+        fr = evaluate_controller(PolicyController(model, name, norm), freqs, in_band, settings, env_kwargs)
+        fr.params = {"model": str(path), "algo": algo, "seed": seed, "vecnormalize": norm is not None}
         agents.append((group, fr))
+        bar.update(1)
+    for path, cfg in untrained:
+        seed = cfg.get("seed")
+        model = _untrained_sac(cfg, seed)
+        norm = None
+        if (path.parent / "vecnormalize.pkl").exists():
+            norm = load_model(path, cfg)[3]
+        name = f"untrained_sac_seed{seed}"
+        fr = evaluate_controller(PolicyController(model, name, norm), freqs, in_band, settings,
+                                 agent_kwargs(cfg.get("env_kwargs") or {}))
+        fr.params = {"model": f"untrained initial policy of {path}", "algo": "sac", "seed": seed}
+        agents.append(("untrained_sac", fr))
         bar.update(1)
     bar.close()
 
@@ -177,41 +437,24 @@ def main(argv=None):
     rows += [_row(fr, ref, ref_ms) for fr in sweep]
     rows.append(_row(oracle, ref, ref_ms))
     rows += [_row(fr, ref, ref_ms) for fr in laws.values()]
-    groups = list(dict.fromkeys(a for a, _ in agents))
-    for algo in groups:
-        frs = [fr for a, fr in agents if a == algo]
-        if not frs:
-            continue
-        peaks = np.array([fr.band_peak for fr in frs])
+    for group in dict.fromkeys(a for a, _ in agents):
+        frs = [fr for a, fr in agents if a == group]
         rows += [_row(fr, ref, ref_ms) for fr in frs]
-        mean = float(peaks.mean())
-        ms_pct = np.array([100.0 * (np.mean(fr.tip_amplitude[fr.in_band] ** 2) / ref_ms - 1.0) for fr in frs])
-        rows.append({
-            "name": algo,
-            "band_peak_tip_amplitude_m": mean,
-            "vs_passive_optimum_pct": 100.0 * (mean / ref - 1.0),
-            "band_peak_std_m": float(peaks.std(ddof=1)) if len(peaks) > 1 else 0.0,
-            "vs_passive_optimum_pct_std": float(100.0 * peaks.std(ddof=1) / ref) if len(peaks) > 1 else 0.0,
-            "band_peak_min_m": float(peaks.min()),
-            "band_peak_max_m": float(peaks.max()),
-            "n_models": len(frs),
-            "band_mean_square_vs_passive_optimum_pct": float(ms_pct.mean()),
-            "band_mean_square_vs_passive_optimum_pct_std": float(ms_pct.std(ddof=1)) if len(frs) > 1 else 0.0,
-            "band_peak_root_stress_pa": float(np.mean([fr.band_peak_stress for fr in frs])),
-            "params": {"models": [fr.params["model"] for fr in frs]},
-        })
+        rows.append(_group_row(group, frs, ref, ref_ms, best.band_peak_stress))
     summary = {
         "env_id": "damper_env/SemiActiveDamper-v0",
         "settings": {"duration_s": settings.duration, "window_s": settings.window, "quick": settings.quick,
-                     "frequencies_hz": freqs.tolist(), "in_band": in_band.tolist()},
+                     "frequencies_hz": freqs.tolist(), "in_band": in_band.tolist(),
+                     "metric": "half peak-to-peak of the absolute tip displacement, larger blade"},
+        "env_kwargs": physics,
         "controllers": rows,
         "wall_time_s": round(time.time() - t0, 1),
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=float))
-    keys = ["name", "band_peak_tip_amplitude_m", "vs_passive_optimum_pct", "band_peak_root_stress_pa",
-            "peak_frequency_hz", "band_rms_tip_amplitude_m", "band_mean_square_vs_passive_optimum_pct",
-            "actuator_work_per_cycle_at_peak_j", "friction_energy_per_cycle_at_peak_j",
-            "band_peak_std_m", "n_models"]
+    keys = ["name", "band_peak_tip_amplitude_m", "vs_passive_optimum_pct", "vs_passive_optimum_pct_iqm",
+            "band_peak_root_stress_pa", "peak_frequency_hz", "band_rms_tip_amplitude_m",
+            "band_mean_square_vs_passive_optimum_pct", "actuator_work_per_cycle_at_peak_j",
+            "friction_energy_per_cycle_at_peak_j", "band_peak_std_m", "n_models"]
     with open(out / "summary.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
@@ -232,13 +475,14 @@ def main(argv=None):
         from agents import plots
 
         best_law = min(laws.values(), key=lambda r: r.band_peak) if laws else None
-        best_agent = min((fr for _, fr in agents), key=lambda r: r.band_peak, default=None)
+        trained = [fr for g, fr in agents if g != "untrained_sac"]
+        best_agent = min(trained, key=lambda r: r.band_peak, default=None)
         agent_ctrl = None
         if best_agent is not None:
-            model, _, cfg = load_model(Path(best_agent.params["model"]))
-            agent_ctrl = (PolicyController(model, best_agent.name), cfg.get("env_kwargs") or {})
+            model, _, cfg, norm = load_model(Path(best_agent.params["model"]))
+            agent_ctrl = (PolicyController(model, best_agent.name, norm), agent_kwargs(cfg.get("env_kwargs") or {}))
         plots.make_all(out, settings, best, sweep, oracle, laws, [fr for _, fr in agents], rows,
-                       best_law, tuned, agent_ctrl)
+                       best_law, tuned, agent_ctrl, env_kwargs=physics)
     print(f"wrote {out}/summary.json, summary.csv, frequency_response.csv"
           + ("" if args.no_plots else " and PNG plots") + f" in {time.time() - t0:.0f} s")
     return summary
@@ -255,7 +499,9 @@ def markdown_table(rows) -> str:
         ms = "-" if msp is None else f"{msp:+.1f} %"
         if r.get("n_models", 0) > 1:
             amp += f" ± {r['band_peak_std_m'] * 1e3:.3f}"
-            pct += f" ± {r['vs_passive_optimum_pct_std']:.1f}"
+            lo, hi = r["vs_passive_optimum_pct_ci95"]
+            pct = (f"IQM {r['vs_passive_optimum_pct_iqm']:+.1f} % [{lo:+.1f}, {hi:+.1f}], worst "
+                   f"{r['vs_passive_optimum_pct_worst']:+.1f} %")
             ms += f" ± {r['band_mean_square_vs_passive_optimum_pct_std']:.1f}"
         if "peak_frequency_hz" in r:
             work = (f"{r['friction_energy_per_cycle_at_peak_j'] * 1e3:.0f} / "

@@ -94,13 +94,14 @@ def _time_plot(path, recs, f):
         t = np.array([h["time"] for h in hist])
         t = t - t[0]
         sel = t <= 0.2
-        tip = np.array([h["tip"] for h in hist])
+        tip = np.array([h["tip"] for h in hist])  # absolute
+        tip = tip - tip.mean(axis=0)
         ax[0].plot(t[sel], tip[sel, 1] * 1e3, label=f"{label} (right)")
         ax[1].plot(t[sel], np.array([h["command"] for h in hist])[sel] / 1e3, label=label)
         fr = np.array([h["friction"] for h in hist])
         ax[2].plot(t[sel], fr[sel, 0] / 1e3, label=f"{label} left")
         ax[2].plot(t[sel], fr[sel, 1] / 1e3, ls="--", label=f"{label} right")
-    ax[0].set_ylabel("tip displacement (mm)")
+    ax[0].set_ylabel("absolute tip displacement\nabout its window mean (mm)")
     ax[1].set_ylabel("commanded radial load (kN)")
     ax[2].set_ylabel("friction force (kN)")
     ax[2].set_xlabel("time in the steady window (s)")
@@ -188,14 +189,16 @@ def _seed_mass_figs(path, sweep):
 
 
 def make_all(out: Path, settings: EvalSettings, best, sweep, oracle, laws, agents, rows, best_law, tuned,
-             agent_ctrl=None):
+             agent_ctrl=None, env_kwargs=None):
+    """All plots; ``env_kwargs``: the physics of the baselines (that of the agents)."""
+    kw = dict(env_kwargs or {})
     out = Path(out)
     _fr_plot(out / "frequency_response.png", best, sweep, oracle, laws, agents)
     _bar_plot(out / "band_peaks.png", rows)
     f = best.peak_frequency
-    designs = [("passive optimum", "passive", best.params["damper_mass_kg"], {})]
+    designs = [("passive optimum", "passive", best.params["damper_mass_kg"], kw)]
     if best_law is not None:
-        designs.append((best_law.name, "ctrl", CLASSICAL_LAWS[best_law.name](**tuned[best_law.name]), {}))
+        designs.append((best_law.name, "ctrl", CLASSICAL_LAWS[best_law.name](**tuned[best_law.name]), kw))
     if agent_ctrl is not None:
         designs.append((agent_ctrl[0].name, "ctrl", agent_ctrl[0], agent_ctrl[1]))
     recs = _record(designs, f, settings)

@@ -32,7 +32,7 @@ def search_space(env_kwargs=None) -> dict:
     return {
         "lyapunov_switching": [
             {"high": kg(h), "low": kg(lo)}
-            for h, lo in itertools.product([0.25, 0.35, 0.5, 0.6], [0.0, 0.1, 0.15, 0.2])
+            for h, lo in itertools.product([0.2, 0.25, 0.3, 0.35, 0.5, 0.6], [0.0, 0.1, 0.15, 0.2])
             if lo < h
         ],
         "homogeneous_friction": [
@@ -42,7 +42,7 @@ def search_space(env_kwargs=None) -> dict:
         "synchronous_modulation": [
             {"mean": kg(m), "amplitude": kg(a), "phase": float(p)}
             for m, a, p in itertools.product(
-                [0.2, 0.25, 0.3, 0.35, 0.4], [0.05, 0.1, 0.15, 0.2, 0.25, 0.3],
+                [0.25, 0.3, 0.35, 0.4, 0.45, 0.5], [0.05, 0.1, 0.15, 0.2, 0.25, 0.3],
                 np.linspace(0, 2 * np.pi, 12, endpoint=False)
             )
         ],

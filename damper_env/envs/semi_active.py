@@ -12,7 +12,7 @@ from gymnasium import spaces
 
 from ..physics import core
 from ..physics.model import DamperModel, build_model, pair_frequencies
-from ..physics.params import ScenarioParams, check_real
+from ..physics.params import GRAVITY, ScenarioParams, check_real
 
 __all__ = ["SemiActiveDamperEnv", "EnvConfig", "make_config", "TIP_REF", "PLATFORM_REF"]
 
@@ -69,6 +69,10 @@ def _apply_overrides(sc: ScenarioParams, physics: dict | None) -> ScenarioParams
             for k in val:
                 if k not in names:
                     raise TypeError(f"unknown physics parameter {key}.{k}; known: {sorted(names)}")
+            if key == "damper" and "mass" in val:
+                raise TypeError(
+                    f"physics['damper']['mass']={val['mass']!r} is not an override: set the mass with damper_mass"
+                )
             top[key] = dataclasses.replace(group, **val)
         elif key in ("material_loss", "band"):
             top[key] = val
@@ -77,6 +81,68 @@ def _apply_overrides(sc: ScenarioParams, physics: dict | None) -> ScenarioParams
                 f"unknown physics override {key!r}; known: {list(_PHYSICS_GROUPS) + ['material_loss', 'band']}"
             )
     return dataclasses.replace(sc, **top)
+
+
+#: largest element count per blade (build time: see SemiActiveDamperEnv, Arguments)
+MAX_ELEMENTS = 60
+#: shortest control period, s: 20 kHz, 10 x finer than the substep and 6 x finer than the
+#: actuator's 0.3 ms lag, beyond which a shorter period changes nothing a controller can use
+MIN_CONTROL_PERIOD = 5.0e-5
+#: most substeps a reset's warm-up may take (60 s at the shortest control period)
+MAX_WARMUP_SUBSTEPS = 1_200_000
+#: static tip deflection, as a fraction of the blade length, of the largest accepted
+#: excitation (see ``max_excitation_amplitude``)
+MAX_STATIC_DEFLECTION = 1.0 / 250.0
+
+
+def check_bool(name: str, value) -> bool:
+    """Return ``value`` as a bool if it is a Python or numpy bool; else raise ``TypeError``.
+
+    Strings such as ``"False"`` are refused: ``bool("False")`` is True.
+    """
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise TypeError(f"{name}={value!r} must be a bool (True or False), got {type(value).__name__}")
+
+
+def max_excitation_amplitude(sc: ScenarioParams) -> float:
+    """Largest accepted ``excitation_amplitude`` (N/m) for the scenario's blade.
+
+    The uniform load q whose static tip deflection q L^4 / (8 E I) is ``MAX_STATIC_DEFLECTION``
+    (L / 250) of the blade length: 2.6 kN/m by default, 22 x the default 120 N/m. At
+    resonance with the damper released the tip amplitude is about 28 x the static deflection
+    (material damping 1.8 %), i.e. 11 % of the blade length at this load. Beyond that the
+    linear (small-deflection) beam model means nothing, and around 3e4 N/m the computed tip
+    moves more than the blade length (a ``DivergenceError``).
+    """
+    b = sc.beam
+    return MAX_STATIC_DEFLECTION * b.length * 8.0 * b.youngs_modulus * b.second_moment / b.length**4
+
+
+def frequency_range(band: tuple[float, float]) -> tuple[float, float]:
+    """(low, high) of the accepted excitation frequencies, Hz, as ``check_real`` bounds (low open).
+
+    The scaled frequency obs[7] = (2 f - lo - hi) / (hi - lo) must stay within +-``FREQ_BOUND``:
+    f within the band's centre +- FREQ_BOUND half-widths, and above 0 (for the default
+    22-29 Hz band: (0, 200.5] Hz).
+    """
+    lo, hi = band
+    c, w = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    return max(0.0, c - FREQ_BOUND * w), c + FREQ_BOUND * w
+
+
+def load_range(sc: ScenarioParams) -> tuple[float, float]:
+    """Range (N) of the total radial load on the damper that the config can produce.
+
+    The actuator commands a total load in [0, max_load]; the achieved load follows through a
+    first-order lag from the passive load m Omega^2 R - m g cos(gravity_angle) at reset, so it
+    stays in [min(0, passive), max(max_load, passive)] (``make_config`` requires passive > 0,
+    so the low end is 0). A damper heavier than max_load / (Omega^2 R) (0.6 kg by default)
+    has a passive load above max_load. obs[4] maps this range to [-1, 1] (for the default
+    scenario and any damper up to 0.6 kg: 2 P / max_load - 1).
+    """
+    passive = sc.centrifugal_load - sc.damper.mass * GRAVITY * math.cos(sc.excitation.gravity_angle)
+    return min(0.0, passive), max(sc.actuator.max_load, passive)
 
 
 def make_config(
@@ -95,35 +161,64 @@ def make_config(
     physics: dict | None = None,
 ) -> EnvConfig:
     """Validate the env arguments (see ``SemiActiveDamperEnv``) and build the config."""
-    if actuation not in ("semi-active", "passive"):
+    if not isinstance(actuation, str) or actuation not in ("semi-active", "passive"):
         raise ValueError(f"actuation={actuation!r} must be 'semi-active' or 'passive'")
-    if start not in ("settled", "rest"):
+    if not isinstance(start, str) or start not in ("settled", "rest"):
         raise ValueError(f"start={start!r} must be 'settled' or 'rest'")
+    privileged = check_bool("privileged", privileged)
     sc = _apply_overrides(ScenarioParams(), physics)
     mass = check_real("damper_mass", damper_mass, 0.0, 10.0)
-    if isinstance(n_elements, bool) or not isinstance(n_elements, (int, np.integer)) or not 1 <= n_elements <= 60:
-        raise ValueError(f"n_elements={n_elements!r} must be an integer in [1, 60]")
+    step = sc.element_step() or MAX_ELEMENTS + 1
+    allowed = list(range(step, MAX_ELEMENTS + 1, step))
+    if (isinstance(n_elements, (bool, np.bool_)) or not isinstance(n_elements, (int, np.integer))
+            or n_elements not in allowed):
+        raise ValueError(
+            f"n_elements={n_elements!r} must be a multiple of {step} up to {MAX_ELEMENTS}, one of {allowed}: "
+            f"the platform at {sc.damper.platform_position:g} m of the {sc.beam.length:g} m blade must sit "
+            "on a mesh node"
+        )
     exc = sc.excitation
     if excitation_amplitude is not None:
-        exc = dataclasses.replace(exc, amplitude=check_real("excitation_amplitude", excitation_amplitude, 0.0, 1e5, low_open=False))
+        if "amplitude" in ((physics or {}).get("excitation") or {}):
+            raise ValueError(
+                f"excitation_amplitude={excitation_amplitude!r} and physics['excitation']['amplitude'] are "
+                "both given; give one"
+            )
+        exc = dataclasses.replace(exc, amplitude=check_real(
+            "excitation_amplitude", excitation_amplitude, 0.0, max_excitation_amplitude(sc), low_open=False))
     sc = dataclasses.replace(
         sc,
         damper=dataclasses.replace(sc.damper, mass=mass),
         excitation=exc,
         n_elements=int(n_elements),
     )
+    p_rest = sc.centrifugal_load - sc.damper.mass * GRAVITY * math.cos(sc.excitation.gravity_angle)
+    if not p_rest > 0.0:
+        raise ValueError(
+            f"the passive radial load m Omega^2 R - m g cos(gravity_angle) = {p_rest:.4g} N (rotor_speed="
+            f"{sc.excitation.rotor_speed!r} rad/s, gravity_angle={sc.excitation.gravity_angle!r} rad) must be > 0: "
+            "the damper must be pressed against the platforms at rest; raise physics['excitation']['rotor_speed']"
+        )
+    # also an amplitude given through physics={"excitation": {"amplitude": ...}}
+    check_real("excitation_amplitude", sc.excitation.amplitude, 0.0, max_excitation_amplitude(sc), low_open=False)
     lo, hi = sc.band
     if excitation_frequency is not None:
-        excitation_frequency = check_real("excitation_frequency", excitation_frequency, 0.0, 1000.0)
-    dt = check_real("control_period", control_period, 0.0, 0.02)
+        excitation_frequency = check_real("excitation_frequency", excitation_frequency, *frequency_range(sc.band))
+    dt = check_real("control_period", control_period, MIN_CONTROL_PERIOD, 0.02, low_open=False)
     sub = dt / SUBSTEP
     n_sub = max(1, int(round(sub)))
     if abs(n_sub * SUBSTEP - dt) > 1e-12 * max(1.0, dt) and dt > SUBSTEP:
         raise ValueError(
             f"control_period={control_period!r} must be a multiple of the {SUBSTEP} s substep "
-            "(or shorter than it)"
+            f"(or shorter than it, down to {MIN_CONTROL_PERIOD} s)"
         )
     warm = check_real("warmup", warmup, 0.0, 60.0, low_open=False)
+    n_warm = warm / min(SUBSTEP, dt)
+    if n_warm > MAX_WARMUP_SUBSTEPS:  # cannot happen within the bounds above; a guard against a hang
+        raise ValueError(
+            f"warmup={warmup!r} s at control_period={control_period!r} s needs {n_warm:.3g} substeps; "
+            f"allowed at most {MAX_WARMUP_SUBSTEPS}"
+        )
     ew = check_real("effort_weight", effort_weight, 0.0, None, low_open=False)
     rf = check_real("resonance_fraction", resonance_fraction, 0.0, 1.0, low_open=False)
     window = resonance_window(sc) if rf > 0.0 else None
@@ -136,7 +231,7 @@ def make_config(
         substeps=n_sub,
         start=start,
         warmup=warm,
-        privileged=bool(privileged),
+        privileged=privileged,
         effort_weight=ew,
         resonance_fraction=rf,
         resonance_window=window,
@@ -220,13 +315,15 @@ class DamperSim:
         mu = sc.damper.friction_coefficient
         # observation = meas[:, idx] * scale + offset
         lo, hi = cfg.frequency_band
+        # the load range the config can produce maps to [-1, 1] (default: 2 P / max_load - 1)
+        p_lo, p_hi = load_range(sc)
         idx = [0, 1, 2, 3, 4, 5, 6, 21]
-        scale = [1 / PLATFORM_REF, 1 / (PLATFORM_REF * OMEGA_REF), 1 / TIP_REF, 1 / TIP_REF, 2 / self.max_load, 1, 1,
+        scale = [1 / PLATFORM_REF, 1 / (PLATFORM_REF * OMEGA_REF), 1 / TIP_REF, 1 / TIP_REF, 2 / (p_hi - p_lo), 1, 1,
                  2 / (hi - lo)]
-        off = [0, 0, 0, 0, -1, 0, 0, -(hi + lo) / (hi - lo)]
+        off = [0, 0, 0, 0, -1 - 2 * p_lo / (p_hi - p_lo), 0, 0, -(hi + lo) / (hi - lo)]
         if cfg.privileged:
             idx += [7, 8, 9, 10, 11, 12]
-            scale += [1 / self.max_load] * 2 + [1 / (mu * self.max_load)] * 2 + [1 / 3] * 2
+            scale += [1 / p_hi] * 2 + [1 / (mu * p_hi)] * 2 + [1 / 3] * 2
             off += [0] * 6
         self._obs_map = (np.array(idx, dtype=np.int64), np.array(scale, float), np.array(off, float))
         self.obs = np.zeros((n_env, len(idx)), dtype=np.float32)
@@ -360,9 +457,10 @@ def _obs_space(privileged: bool) -> spaces.Box:
     low[7] = -FREQ_BOUND
     high[7] = FREQ_BOUND
     if privileged:
+        # normal forces too: N = k_n p + c_n dp/dt of a face closed over a substep can end it
+        # slightly below 0 (the face opens in the next one)
         low[8:] = -2.0
         high[8:] = 2.0
-        low[8:10] = 0.0
         low[12:] = 0.0
         high[12:] = 1.0
     return spaces.Box(low, high, dtype=np.float32)
@@ -392,8 +490,11 @@ class SemiActiveDamperEnv(gym.Env):
     (``a = 2 (m Omega^2 R - m g cos(gravity_angle)) / max_load - 1``, i.e.
     ``env.unwrapped.sim.action_for_total_load(load)``). The achieved load follows the command through
     a first-order lag of 0.3 ms (about 530 Hz bandwidth). In ``"passive"`` mode the action
-    is accepted and ignored. A NaN or infinite action raises ``ValueError``; finite actions
-    outside [-1, 1] are clipped, as the actuator saturates.
+    is accepted and ignored. An action is a real number (Python or numpy int/float) or a
+    real int/float array with one element of any shape ((1,), (1, 1), 0-d); finite actions
+    outside [-1, 1] are clipped, as the actuator saturates. A wrong size, NaN or inf raises
+    ``ValueError``; strings (even ``"5"``), bools, complex numbers, dicts and other objects
+    raise ``TypeError`` (a bool is not a load command).
 
     With ``feedforward={"mean": N0, "amplitude": A, "phase": phi}`` (N, N, rad) the action
     is a correction to a load schedule locked to the engine-order phase theta (obs 5-6):
@@ -412,13 +513,18 @@ class SemiActiveDamperEnv(gym.Env):
     | 1 | platform relative velocity | (m/s) / (1e-4 * 2 pi 25) |
     | 2 | left blade tip displacement about its static position under the current load (tip timing) | m / 2e-3 |
     | 3 | right blade tip displacement about its static position | m / 2e-3 |
-    | 4 | achieved total radial load on the damper | 2 P / max_load - 1 |
+    | 4 | achieved total radial load on the damper | 2 P / P_max - 1 (see below) |
     | 5 | sin of the excitation phase (once-per-rev signal times engine order) | - |
     | 6 | cos of the excitation phase | - |
     | 7 | excitation frequency (engine order times the tacho's rotor speed) | band mapped to [-1, 1] |
 
-    Privileged extras (simulator internals): normal forces L/R / max_load, friction
-    forces L/R / (mu max_load), face statuses L/R / 3 (0 open, 1 stick, 2-3 slip).
+    ``P_max = max(max_load, passive load m Omega^2 R - m g cos(gravity_angle))``, the
+    largest load the config can produce (``load_range``): ``max_load`` for the default
+    scenario and any damper up to 0.6 kg, the passive load of a heavier one (so obs 4 stays
+    in [-1, 1] for every accepted ``damper_mass``).
+
+    Privileged extras (simulator internals): normal forces L/R / P_max, friction
+    forces L/R / (mu P_max), face statuses L/R / 3 (0 open, 1 stick, 2-3 slip).
 
     ## Rewards
     ``reward = vibration + effort`` with ``vibration = -(A_L^2 + A_R^2) / 2 / (2 mm)^2``,
@@ -477,16 +583,32 @@ class SemiActiveDamperEnv(gym.Env):
 
     ## Arguments
     ``gymnasium.make("damper_env/SemiActiveDamper-v0", **kwargs)`` with
-    ``damper_mass`` (kg, default 0.2), ``excitation_frequency`` (Hz or None = drawn from
-    the band), ``excitation_amplitude`` (N/m, default 120), ``actuation``
-    (``"semi-active"`` or ``"passive"``), ``n_elements`` (per blade, default 6),
-    ``control_period`` (s, default 1e-3, a multiple of the 0.5 ms substep),
-    ``start`` (``"settled"``/``"rest"``), ``warmup`` (s), ``privileged`` (bool),
+    ``damper_mass`` (kg, default 0.2, in (0, 10]), ``excitation_frequency`` (Hz or None =
+    drawn from the band; accepted (0, 200.5] Hz for the default band, ``frequency_range``:
+    the band's centre +- 50 half-widths, so that obs 7 stays within +-50),
+    ``excitation_amplitude`` (N/m, default 120, at most ``max_excitation_amplitude``: the
+    load whose static tip deflection is 1/250 of the blade length, 2.6 kN/m by default;
+    with the damper released at resonance the tip then reaches about 11 % of the blade
+    length, and beyond it the linear beam model means nothing), ``actuation``
+    (``"semi-active"`` or ``"passive"``), ``n_elements`` (per blade, default 6; a multiple
+    of 6 up to 60 so that the platform at 0.2 m sits on a node), ``control_period`` (s,
+    default 1e-3, in [5e-5, 0.02], a multiple of the 0.5 ms substep or shorter than it),
+    ``start`` (``"settled"``/``"rest"``), ``warmup`` (s, in [0, 60]), ``privileged`` (a
+    Python or numpy bool; ``"False"`` and other non-bools raise ``TypeError``),
     ``effort_weight`` (>= 0), ``resonance_fraction`` (in [0, 1], default 0),
     ``feedforward`` (None or a dict, see Action Space), ``physics`` (dict of overrides, e.g.
-    ``{"damper": {"friction_coefficient": 0.5}}``), ``render_mode``
-    (``"rgb_array"`` or ``"human"``). Bad values raise ``ValueError`` naming the
-    argument; unknown arguments raise ``TypeError``.
+    ``{"damper": {"friction_coefficient": 0.5}}``, ``"band": (lo, hi)`` with 0 < lo < hi,
+    ``"material_loss"`` in [0, 0.01] s; the damper mass is set by ``damper_mass`` only),
+    ``render_mode`` (``"rgb_array"`` or ``"human"``). Bad values raise ``ValueError``
+    naming the argument, the value and what is allowed (``TypeError`` for a non-bool
+    ``privileged``); unknown arguments raise ``TypeError``. Numbers given as strings are
+    refused.
+
+    Construction builds the model's step matrices once per (scenario, substep) and
+    process (16 contact combinations x 4 step levels, 144 matrix exponentials of
+    8 n_elements + 11 rows), on one BLAS thread. Measured on the project's 2-core machine
+    (shared, load 2-14): 0.1-0.2 s at 6 elements, 0.4-1.3 s at 12, 1-2.7 s at 18, 5 s at
+    30, 17 s at 60. A ``control_period`` below the 0.5 ms substep builds for that period.
 
     ## Version History
     * v0: initial version.
@@ -522,13 +644,7 @@ class SemiActiveDamperEnv(gym.Env):
         return obs, info
 
     def step(self, action):
-        try:
-            a = float(action[0]) if len(action) == 1 else math.nan
-        except TypeError:
-            a = float(action)
-        if not math.isfinite(a):
-            raise ValueError(f"action={action!r} must be one finite number (got NaN, inf or a wrong shape)")
-        self._a[0] = min(1.0, max(-1.0, a))
+        self._a[0] = min(1.0, max(-1.0, _scalar_action(action)))
         sim = self.sim
         msq = sim.step(self._a)
         vib = -0.5 * (msq[0, 2] + msq[0, 3]) / TIP_REF**2
@@ -563,16 +679,51 @@ class SemiActiveDamperEnv(gym.Env):
             self._renderer = None
 
 
+_ACTION_ALLOWED = ("a finite real number (Python or numpy int/float) or a real int/float array with "
+                   "one element, any shape ((), (1,), (1, 1), ...); values outside [-1, 1] are clipped")
+
+
+def _scalar_action(action) -> float:
+    """The single env's action as a finite float, or ``TypeError``/``ValueError`` naming it.
+
+    Accepted: a real number or a real (int or float dtype) array of size 1. Refused: strings,
+    bools (a bool is not a load command), complex numbers, dicts, other objects, NaN and inf.
+    """
+    if isinstance(action, np.ndarray):
+        if action.size != 1 or action.dtype.kind not in "fiu":
+            if action.dtype.kind not in "fiu":
+                raise TypeError(f"action={action!r} has dtype {action.dtype}; allowed: {_ACTION_ALLOWED}")
+            raise ValueError(f"action={action!r} has shape {action.shape}; allowed: {_ACTION_ALLOWED}")
+        a = float(action.item())
+    elif isinstance(action, (float, int, np.floating, np.integer)) and not isinstance(action, (bool, np.bool_)):
+        a = float(action)
+    elif isinstance(action, (list, tuple)):
+        return _scalar_action(np.asarray(action))
+    else:
+        raise TypeError(f"action={action!r} is a {type(action).__name__}; allowed: {_ACTION_ALLOWED}")
+    if not math.isfinite(a):
+        raise ValueError(f"action={action!r} is not finite; allowed: {_ACTION_ALLOWED}")
+    return a
+
+
 def _check_action(action, n: int) -> np.ndarray:
-    a = np.asarray(action, dtype=np.float64)
+    """A batch of ``n`` actions as a clipped float64 (n,) array; errors name ``action``.
+
+    Accepted: a real (int or float dtype) array (or nested list) of n elements, shape (n,) or
+    (n, 1). Refused like the single env's: strings, bools, complex, objects, NaN and inf.
+    """
+    a = action if isinstance(action, np.ndarray) else np.asarray(action)
+    allowed = f"a finite real int/float array of shape ({n}, 1) or ({n},), clipped to [-1, 1]"
+    if a.dtype.kind not in "fiu":
+        raise TypeError(f"action={action!r} has dtype {a.dtype}; allowed: {allowed}")
     if a.size != n:
-        raise ValueError(f"action must have shape ({n}, 1) or ({n},); got shape {np.shape(action)}")
+        raise ValueError(f"action has shape {a.shape}; allowed: {allowed}")
     a = a.reshape(n, -1)
     if a.shape[1] != 1:
-        raise ValueError(f"action must have shape ({n}, 1) or ({n},); got shape {np.shape(action)}")
-    a = a[:, 0]
+        raise ValueError(f"action has shape {np.shape(action)}; allowed: {allowed}")
+    a = a[:, 0].astype(np.float64)
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"action={np.asarray(action).tolist()} must be finite (got NaN or inf)")
+        raise ValueError(f"action={a.tolist()} is not finite (NaN or inf); allowed: {allowed}")
     return np.clip(a, -1.0, 1.0)
 
 
@@ -591,6 +742,10 @@ def draw_frequency(cfg: EnvConfig, u: float) -> float:
 
 
 def _reset_options(cfg: EnvConfig, options: dict | None, rng: np.random.Generator):
+    if options is not None and not isinstance(options, dict):
+        raise TypeError(
+            f"options={options!r} must be a dict or None; known keys: ['excitation_frequency', 'start']"
+        )
     options = dict(options or {})
     unknown = set(options) - {"excitation_frequency", "start"}
     if unknown:
@@ -600,8 +755,8 @@ def _reset_options(cfg: EnvConfig, options: dict | None, rng: np.random.Generato
     drawn = draw_frequency(cfg, float(rng.random()))
     if freq is None:
         freq = drawn
-    freq = check_real("excitation_frequency", freq, 0.0, 1000.0)
+    freq = check_real("excitation_frequency", freq, *frequency_range(cfg.frequency_band))
     start = options.get("start", cfg.start)
-    if start not in ("settled", "rest"):
+    if not isinstance(start, str) or start not in ("settled", "rest"):
         raise ValueError(f"start={start!r} must be 'settled' or 'rest'")
     return freq, start

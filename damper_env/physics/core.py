@@ -533,8 +533,13 @@ def step_and_measure(model: DamperModel, states, command, exc, n_sub: int, msq, 
 
 def _divergence(model: DamperModel, where: str) -> DivergenceError:
     return DivergenceError(
-        f"simulation diverged{where}: tip displacement is non-finite or exceeds the blade length "
-        f"(substep={model.substep} s); use a shorter control_period or check the parameters"
+        f"simulation diverged{where}: a blade tip moved more than the blade length "
+        f"({model.scenario.beam.length} m) or became non-finite, at excitation amplitude "
+        f"{model.scenario.excitation.amplitude} N/m. The steps are exact matrix exponentials, so a "
+        "shorter control_period does not help: the response itself is that large, and a linear beam "
+        "model means nothing at tip amplitudes of that size. Lower excitation_amplitude (the tip "
+        "amplitude grows in proportion to it), or check physics overrides that remove the damping "
+        "(e.g. material_loss=0 with the damper released)"
     )
 
 

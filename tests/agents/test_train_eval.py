@@ -42,7 +42,8 @@ def test_each_algorithm_trains_300_steps_and_saves(tmp_path, algo):
     assert cfg["env_kwargs"] == {**yml[train.ENV_ID].get("env_kwargs", {}), "warmup": 0.05}
     assert any((run / "checkpoints").glob("*.zip"))
     assert any((run / "tb").rglob("events.out.tfevents*"))
-    model, found_algo, _ = evaluate.load_model(run)
+    model, found_algo, _, norm = evaluate.load_model(run)
+    assert norm is None  # no VecNormalize in this config
     assert found_algo == algo
     act, _ = model.predict(np.zeros((3, 8), np.float32), deterministic=True)
     assert act.shape == (3, 1) and np.all(np.abs(act) <= 1.0)
@@ -124,7 +125,7 @@ def test_find_models_takes_the_newest_batch_of_one_config(tmp_path):
         d = tmp_path / "sac" / name
         (d / "best_model").mkdir(parents=True)
         cfg = {"algo": "sac", "seed": seed, "total_timesteps": 10, "n_envs": 1, "env_kwargs": env_kwargs,
-               "hyperparams": hp}
+               "hyperparams": hp, "timesteps_done": 10, "interrupted": False}
         (d / "config.yml").write_text(yaml.safe_dump(cfg))
         for f in (d / "model.zip", d / "best_model" / "best_model.zip"):
             f.write_bytes(b"")

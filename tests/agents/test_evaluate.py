@@ -1,0 +1,193 @@
+"""evaluate.py: the same physics for agents and baselines, fail-fast checks, VecNormalize,
+the untrained row, and the band peaks recomputed independently from the env's info."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+import evaluate  # noqa: E402
+import train  # noqa: E402
+
+FAST = ["--total-timesteps", "300", "--no-progress", "--eval-freq", "100000", "--eval-episodes", "1",
+        "--checkpoint-freq", "100000", "--hyperparams", "learning_starts=100", "batch_size=32", "--n-envs", "1"]
+
+
+def _train(log_dir, seed=0, *extra):
+    return Path(train.main(["--algo", "sac", "--seed", str(seed), "--log-dir", str(log_dir), *FAST, *extra]))
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    return _train(tmp_path_factory.mktemp("logs"), 0, "--env-kwargs", "excitation_amplitude=60.0")
+
+
+def _edit_config(run, **changes):
+    p = run / "config.yml"
+    cfg = yaml.safe_load(p.read_text())
+    cfg.update(changes)
+    p.write_text(yaml.safe_dump(cfg))
+
+
+def test_missing_model_fails_within_seconds(tmp_path):
+    t = time.time()
+    res = subprocess.run([sys.executable, str(ROOT / "evaluate.py"), "--models", str(tmp_path / "nope.zip"),
+                          "--out", str(tmp_path / "out")], capture_output=True, text=True, timeout=120)
+    assert res.returncode != 0
+    assert "nope.zip does not exist" in res.stderr
+    assert time.time() - t < 60  # the baselines (minutes) never started
+    assert not (tmp_path / "out").exists()
+
+
+def test_corrupt_model_is_refused_before_the_baselines(tmp_path):
+    bad = tmp_path / "run" / "model.zip"
+    bad.parent.mkdir()
+    bad.write_bytes(b"not a zip")
+    with pytest.raises(SystemExit, match="not an SB3 model"):
+        evaluate.main(["--models", str(bad), "--out", str(tmp_path / "out")])
+
+
+def test_observation_space_mismatch_is_refused(tmp_path, run_dir):
+    run = tmp_path / "priv"
+    shutil.copytree(run_dir, run)
+    _edit_config(run, env_kwargs={"excitation_amplitude": 60.0, "privileged": True})
+    with pytest.raises(SystemExit, match=r"expects observations of shape \(8,\).*\(14,\)"):
+        evaluate.main(["--models", str(run), "--out", str(tmp_path / "out")])
+
+
+def test_models_of_different_physics_are_refused_together(tmp_path, run_dir):
+    other = tmp_path / "other"
+    shutil.copytree(run_dir, other)
+    _edit_config(other, env_kwargs={"physics": {"damper": {"friction_coefficient": 0.6}}})
+    with pytest.raises(SystemExit, match="different physics"):
+        evaluate.main(["--models", str(run_dir), str(other), "--out", str(tmp_path / "out")])
+
+
+def test_same_physics_spelled_differently_is_one_physics(run_dir):
+    a = evaluate.physics_identity({"damper_mass": 0.2, "resonance_fraction": 0.5})
+    assert a == evaluate.physics_identity({})
+    assert a != evaluate.physics_identity({"excitation_amplitude": 60.0})
+
+
+def test_env_kwargs_that_contradict_the_models_are_refused(tmp_path, run_dir):
+    with pytest.raises(SystemExit, match="differ from the physics the models were trained in"):
+        evaluate.main(["--models", str(run_dir), "--env-kwargs", "excitation_amplitude=90.0",
+                       "--out", str(tmp_path / "out")])
+
+
+def test_interrupted_runs_are_skipped_by_discovery_with_a_note(tmp_path, run_dir):
+    logs = tmp_path / "logs"
+    shutil.copytree(run_dir, logs / "sac" / "done")
+    shutil.copytree(run_dir, logs / "sac" / "stopped")
+    _edit_config(logs / "sac" / "stopped", interrupted=True)
+    notes = []
+    found = evaluate.find_models(logs, report=notes.append)
+    assert [p.parent.name for p in found] == ["done"]
+    assert any("stopped" in n and "interrupted" in n for n in notes)
+
+
+def test_untrained_policy_is_the_runs_initial_policy(tmp_path):
+    """A run shorter than learning_starts makes no gradient step, so its saved policy is
+    its initial one: the untrained row must rebuild exactly that network."""
+    import torch
+
+    run = Path(train.main(["--algo", "sac", "--seed", "5", "--log-dir", str(tmp_path), "--total-timesteps", "50",
+                           "--no-progress", "--eval-freq", "100000", "--checkpoint-freq", "100000", "--n-envs", "1",
+                           "--hyperparams", "learning_starts=1000", "batch_size=32"]))
+    saved = evaluate.load_model(run)[0]
+    cfg = yaml.safe_load((run / "config.yml").read_text())
+    fresh = evaluate._untrained_sac(cfg, 5)
+    a, b = saved.policy.state_dict(), fresh.policy.state_dict()
+    assert a.keys() == b.keys()
+    assert all(torch.equal(a[k], b[k]) for k in a if "actor" in k)
+    other = evaluate._untrained_sac(cfg, 6).policy.state_dict()
+    assert not all(torch.equal(a[k], other[k]) for k in a if "actor" in k)
+
+
+def test_vecnormalize_statistics_are_applied(tmp_path):
+    from agents.controllers import PolicyController
+
+    run = _train(tmp_path, 1, "--hyperparams", "learning_starts=100", "batch_size=32", "normalize=True")
+    assert (run / "vecnormalize.pkl").exists()
+    model, _, _, norm = evaluate.load_model(run)
+    assert norm is not None and not norm.training
+    obs = np.random.default_rng(0).normal(size=(4, 8)).astype(np.float32)
+    want = model.predict(norm.normalize_obs(obs), deterministic=True)[0].reshape(-1)
+    got = PolicyController(model, "x", norm)(obs)
+    np.testing.assert_allclose(got, want)
+    raw = model.predict(obs, deterministic=True)[0].reshape(-1)
+    assert not np.allclose(raw, want)  # the statistics do change the actions
+
+
+def _band_peak_from_info(env_kwargs, settings, policy_for):
+    """Independent recomputation: plain single envs, half peak-to-peak of info['tip_displacement']."""
+    import damper_env  # noqa: F401
+
+    freqs = np.array(settings["frequencies_hz"])[np.array(settings["in_band"])]
+    dt = 1e-3
+    n = int(round(settings["duration_s"] / dt))
+    nw = int(round(settings["window_s"] / dt))
+    peaks = []
+    for f in freqs:
+        env = gym.make("damper_env/SemiActiveDamper-v0", max_episode_steps=None, **env_kwargs)
+        obs, _ = env.reset(seed=1, options={"excitation_frequency": float(f)})
+        tips = []
+        for k in range(n):
+            obs, _, _, _, info = env.step(policy_for(env, obs))
+            if k >= n - nw:
+                tips.append(info["tip_displacement"])
+        tips = np.array(tips)
+        peaks.append((0.5 * (tips.max(0) - tips.min(0))).max())
+    return max(peaks)
+
+
+def test_summary_band_peaks_recomputed_from_info(tmp_path, run_dir):
+    """The acceptance check of the honest-evaluation issue, on the quick grid: the rows
+    passive_optimum and synchronous_modulation recomputed from tip_displacement, in the
+    agents' physics (excitation_amplitude=60 here), with the full protocol's 3 s runs and
+    1 s window (the quick 0.6 s runs are not steady, so they depend on the start phase)."""
+    out = tmp_path / "out"
+    evaluate.main(["--quick", "--duration", "3", "--window", "1", "--no-plots", "--no-untrained",
+                   "--models", str(run_dir), "--out", str(out)])
+    data = json.loads((out / "summary.json").read_text())
+    assert data["env_kwargs"] == {"excitation_amplitude": 60.0}
+    rows = {r["name"]: r for r in data["controllers"]}
+    st = data["settings"]
+    opt = rows["passive_optimum"]
+    mass = opt["params"]["damper_mass_kg"]
+    peak = _band_peak_from_info({"actuation": "passive", "damper_mass": mass, "excitation_amplitude": 60.0}, st,
+                                lambda env, obs: np.zeros(1, np.float32))
+    assert peak == pytest.approx(opt["band_peak_tip_amplitude_m"], rel=0.02)
+    p = rows["synchronous_modulation"]["params"]
+
+    def sync(env, obs):
+        load = p["mean"] + p["amplitude"] * math.cos(math.atan2(obs[5], obs[6]) + p["phase"])
+        return np.array([2 * load / env.unwrapped.sim.max_load - 1], np.float32).clip(-1, 1)
+
+    peak = _band_peak_from_info({"excitation_amplitude": 60.0}, st, sync)
+    assert peak == pytest.approx(rows["synchronous_modulation"]["band_peak_tip_amplitude_m"], rel=0.02)
+    # the agent's row exists, evaluated in its own physics
+    assert "sac_seed0" in rows
+    assert rows["lyapunov_switching"]["params"]["tuned_in_this_physics"] is False
+
+
+def test_iqm_summary_against_hand_values():
+    s = evaluate.iqm_summary([1.0, 2.0, 3.0, 4.0, 100.0, -50.0, 0.0, 5.0])
+    # sorted: -50 0 1 2 3 4 5 100; the middle half is 1 2 3 4
+    assert s["iqm"] == pytest.approx(2.5)
+    assert s["worst"] == 100.0
+    lo, hi = s["ci95"]
+    assert lo <= 2.5 <= hi
