@@ -39,172 +39,31 @@ import time
 from pathlib import Path
 
 import numpy as np
-import yaml
 
-ALGOS = ("sac", "td3", "ppo")
-#: env arguments that set the physics (and actuator) the baselines must share with the agents;
-#: the others (frequency draw, start, observation extras, feedforward) shape training only
-PHYSICS_KEYS = ("damper_mass", "excitation_amplitude", "n_elements", "actuation", "physics")
-#: env arguments that the evaluation protocol fixes for every design
-PROTOCOL_KEYS = ("excitation_frequency", "resonance_fraction", "start", "warmup")
+from agents.model_eval import (  # noqa: E402  (light: no torch at import)
+    ALGOS,
+    PHYSICS_KEYS,
+    PROTOCOL_KEYS,
+    EvalError,
+    _check_spaces,
+    _complete,
+    _config_key,
+    _load_config,
+    _resolve_model_path,
+    _run_dir,
+    _seed,
+    _untrained_sac,
+    agent_kwargs,
+    check_model_file,
+    find_models,
+    load_model,
+    physics_identity,
+    physics_kwargs,
+)
 
-
-class EvalError(SystemExit):
-    """A user error, reported as one line before anything long runs."""
-
-    def __init__(self, msg: str):
-        super().__init__(f"error: {msg}")
-
-
-def _load_config(run_dir: Path) -> dict:
-    p = run_dir / "config.yml"
-    if not p.exists():
-        return {}
-    try:
-        data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as err:
-        raise EvalError(f"{p} is not valid YAML: {err}") from None
-    return data if isinstance(data, dict) else {}
-
-
-def _run_dir(path: Path) -> Path:
-    return path.parent.parent if path.parent.name == "best_model" else path.parent
-
-
-def _complete(run_dir: Path) -> bool:
-    """A run that finished its budget (not interrupted, not crashed mid-way)."""
-    c = _load_config(run_dir)
-    if c.get("interrupted") or c.get("failed"):
-        return False
-    done, total = c.get("timesteps_done"), c.get("total_timesteps")
-    return done is not None and (total is None or done >= total)
-
-
-def find_models(log_dir: Path, report=print) -> list[Path]:
-    """Newest batch of complete runs per algorithm under ``log_dir``: the newest run and
-    every other run of that algorithm with the same config apart from the seed. Runs that
-    were interrupted or did not finish are skipped, with a note."""
-    found = []
-    for algo in ALGOS:
-        runs = sorted((log_dir / algo).glob("*/model.zip"), key=lambda p: p.stat().st_mtime)
-        skipped = [r for r in runs if not _complete(r.parent)]
-        for r in skipped:
-            report(f"note: skipping {r.parent} (interrupted or unfinished; pass it with --models to evaluate it)")
-        runs = [r for r in runs if _complete(r.parent)]
-        if not runs:
-            continue
-        newest = runs[-1]
-        ref = _config_key(newest.parent)
-        seeds = {}
-        for r in runs:
-            if _config_key(r.parent) == ref:
-                seeds[_seed(r.parent)] = r  # later runs of the same seed win
-        for r in sorted(seeds.values()):
-            found.append(r)
-            best = r.parent / "best_model" / "best_model.zip"
-            if best.exists():
-                found.append(best)
-    return found
-
-
-def _config_key(run_dir: Path):
-    """The effective training configuration (the YAML's env_kwargs count once, merged into env_kwargs)."""
-    c = _load_config(run_dir)
-    key = {k: c.get(k) for k in ("algo", "env_id", "total_timesteps", "n_envs", "env_kwargs", "hyperparams")}
-    if isinstance(key["hyperparams"], dict):
-        key["hyperparams"] = {k: v for k, v in key["hyperparams"].items() if k != "env_kwargs"}
-    return json.dumps(key, sort_keys=True, default=str)
-
-
-def _seed(run_dir: Path):
-    return _load_config(run_dir).get("seed")
-
-
-def physics_kwargs(env_kwargs: dict) -> dict:
-    """The part of a run's env arguments that sets the physics the baselines must share."""
-    return {k: env_kwargs[k] for k in PHYSICS_KEYS if k in env_kwargs}
-
-
-def agent_kwargs(env_kwargs: dict) -> dict:
-    """A run's env arguments for the evaluation: all but those the protocol fixes."""
-    return {k: v for k, v in env_kwargs.items() if k not in PROTOCOL_KEYS}
-
-
-def physics_identity(env_kwargs: dict):
-    """What two physics configurations must share to be the same: the validated scenario
-    and the actuation mode (so that damper_mass=0.2 and no damper_mass compare equal)."""
-    from damper_env.envs.semi_active import make_config
-
-    try:
-        cfg = make_config(**physics_kwargs(env_kwargs))
-    except (TypeError, ValueError) as err:
-        raise EvalError(f"env_kwargs {physics_kwargs(env_kwargs)!r}: {err}") from None
-    return (cfg.scenario, cfg.actuation)
-
-
-def _resolve_model_path(p: Path) -> Path:
-    if p.is_dir():
-        p = p / "model.zip"
-    if not p.exists():
-        raise EvalError(f"--models: {p} does not exist (give model .zip files or run folders holding model.zip)")
-    return p
-
-
-def check_model_file(path: Path) -> dict:
-    """Cheap checks of a model file and its run, before anything long runs; returns the run's config."""
-    import zipfile
-
-    if not zipfile.is_zipfile(path):
-        raise EvalError(f"--models: {path} is not an SB3 model (not a zip file)")
-    with zipfile.ZipFile(path) as z:
-        names = set(z.namelist())
-        if "data" not in names or "policy.pth" not in names:
-            raise EvalError(f"--models: {path} is not an SB3 model zip (needs 'data' and 'policy.pth'; has "
-                            f"{sorted(names)[:5]})")
-    run_dir = _run_dir(path)
-    cfg = _load_config(run_dir)
-    algo = cfg.get("algo") or next((a for a in ALGOS if a in str(path).lower()), None)
-    if algo not in ALGOS:
-        raise EvalError(f"--models: cannot tell the algorithm of {path}; it needs the config.yml of its run beside it")
-    cfg = dict(cfg, algo=algo)
-    return cfg
-
-
-def load_model(path: Path, cfg: dict | None = None):
-    """(model, algo, config, VecNormalize or None) of a model file; raises EvalError on a bad file."""
-    from agents.training import algo_class
-
-    path = _resolve_model_path(Path(path))
-    cfg = cfg if cfg is not None else check_model_file(path)
-    algo = cfg["algo"]
-    try:
-        model = algo_class(algo).load(str(path), device="cpu")
-    except Exception as err:  # noqa: BLE001  a corrupt or foreign zip: report it in one line
-        raise EvalError(f"--models: {path} does not load as a {algo.upper()} model: {type(err).__name__}: {err}") from None
-    norm = None
-    vn_path = _run_dir(path) / "vecnormalize.pkl"
-    if vn_path.exists():
-        import pickle
-
-        with open(vn_path, "rb") as fh:
-            norm = pickle.load(fh)  # noqa: S301  trusted files only (README)
-        norm.training = False
-    return model, algo, cfg, norm
-
-
-def _check_spaces(path, model, env_kwargs):
-    from damper_env.envs.semi_active import SemiActiveDamperEnv
-
-    try:
-        env = SemiActiveDamperEnv(**agent_kwargs(env_kwargs))
-    except (TypeError, ValueError) as err:
-        raise EvalError(f"--models: {path}: its run's env_kwargs {env_kwargs!r} are refused by the env: {err}") from None
-    if model.observation_space.shape != env.observation_space.shape:
-        raise EvalError(f"--models: {path} expects observations of shape {model.observation_space.shape}, but its "
-                        f"env gives {env.observation_space.shape} (env_kwargs {env_kwargs!r})")
-    if model.action_space.shape != env.action_space.shape:
-        raise EvalError(f"--models: {path} acts with shape {model.action_space.shape}, the env takes "
-                        f"{env.action_space.shape}")
+__all__ = ["main", "find_models", "load_model", "iqm_summary", "ALGOS", "PHYSICS_KEYS", "PROTOCOL_KEYS",
+           "EvalError", "agent_kwargs", "physics_kwargs", "physics_identity", "check_model_file", "_check_spaces",
+           "_complete", "_config_key", "_load_config", "_resolve_model_path", "_run_dir", "_seed", "_untrained_sac"]
 
 
 def iqm_summary(values, seed: int = 0) -> dict:
@@ -268,17 +127,53 @@ def _group_row(name, frs, ref, ref_ms, stress_ref):
     }
 
 
-def _untrained_sac(cfg: dict, seed: int):
-    """The initial policy of the SAC run with config ``cfg`` and ``seed``: the same
-    hyperparameters, env arguments and seeding as its ``train.py`` run, no learning."""
-    from agents.training import build_model, load_hyperparams, make_envs
+ENV_1MS = "damper_env/SemiActiveDamper-v0"
 
-    env_kwargs = cfg.get("env_kwargs") or {}
-    hp = cfg.get("hyperparams")
-    if not isinstance(hp, dict):
-        hp = load_hyperparams("sac", {})
-    venv, _ = make_envs(int(cfg.get("n_envs") or hp.get("n_envs", 1)), seed, env_kwargs, cfg.get("vec_env", "native"))
-    return build_model("sac", venv, seed, hp)
+
+def _default_env_id() -> str:
+    from agents.training import DEFAULT_ENV_ID
+
+    return DEFAULT_ENV_ID
+
+
+def _short(env_id) -> str:
+    """Group-name suffix of an env that is not train.py's default: '1ms' or 'cycle'."""
+    import damper_env
+
+    env_id = env_id or ENV_1MS
+    return {ENV_1MS: "1ms", getattr(damper_env, "CYCLE_ENV_ID", None): "cycle"}.get(env_id, env_id.rsplit("/", 1)[-1])
+
+
+def _run(tasks, args) -> dict:
+    """Run the design tasks; {label: FrequencyResponse}. Any failure stops with its error."""
+    from agents.model_eval import run_design
+
+    if args.workers == 1 and args.ray_address is None:
+        from tqdm import tqdm
+
+        out = {}
+        for label, kw in tqdm(tasks, desc="evaluating", unit="design"):
+            out[label] = run_design(**kw)
+        return out
+    from agents.parallel import run_tasks
+
+    if args.ray_address is None:
+        import ray
+
+        ray.init(address="local", num_cpus=args.workers, include_dashboard=False, log_to_driver=False)
+    try:
+        res = run_tasks(run_design, [kw for _, kw in tasks], address=args.ray_address, labels=[lb for lb, _ in tasks],
+                        verbose=False)
+    finally:
+        if args.ray_address is None:
+            import ray
+
+            ray.shutdown()
+    bad = [r for r in res if r.status != "ok"]
+    if bad:
+        raise SystemExit("error: " + "; ".join(f"{r.label} {r.status}: {(r.error or '').strip().splitlines()[-1:]}"
+                                               for r in bad))
+    return {r.label: r.value for r in res}
 
 
 def main(argv=None):
@@ -296,7 +191,14 @@ def main(argv=None):
                     help="steady window at the end of each run, s (default: 1, or 0.25 with --quick)")
     ap.add_argument("--no-untrained", action="store_true", help="skip the untrained_sac rows")
     ap.add_argument("--no-plots", action="store_true", help="write tables only")
+    ap.add_argument("--workers", type=int, default=1,
+                    help="evaluate designs in parallel as Ray tasks on an embedded local instance with this many CPUs "
+                         "(default: %(default)s = in process, no Ray)")
+    ap.add_argument("--ray-address", default=None, metavar="ADDR",
+                    help="run the evaluations as Ray tasks on an existing cluster (e.g. HEAD:6379 or auto)")
     args = ap.parse_args(argv)
+    if args.workers < 1:
+        raise EvalError(f"--workers={args.workers} must be >= 1")
 
     t0 = time.time()
     for flag, v in (("--duration", args.duration), ("--window", args.window)):
@@ -328,23 +230,15 @@ def main(argv=None):
     import torch
 
     torch.set_num_threads(1)
-    from tqdm import tqdm
 
-    from agents.controllers import CLASSICAL_LAWS, PolicyController
-    from agents.evaluation import (
-        PASSIVE_MASSES,
-        EvalSettings,
-        evaluate_controller,
-        frequency_grid,
-        passive_sweep,
-        scheduled_oracle,
-    )
+    from agents.controllers import CLASSICAL_LAWS, ConstantLoad, PolicyController
+    from agents.evaluation import PASSIVE_MASSES, EvalSettings, combine_oracle, frequency_grid, oracle_loads
     from agents.tuning import TUNED_PATH, load_tuned, tuned_env_kwargs
 
     loaded = []
     for path, cfg in zip(model_paths, configs):
         model, algo, cfg, norm = load_model(path, cfg)
-        _check_spaces(path, model, cfg.get("env_kwargs") or {})
+        _check_spaces(path, model, cfg.get("env_kwargs") or {}, cfg.get("env_id"))
         loaded.append((path, model, algo, cfg, norm))
     # ---- one physics for the agents and their baselines
     physics = physics_kwargs(cli_kwargs)
@@ -388,49 +282,53 @@ def main(argv=None):
         print(f"warning: the classical laws in {TUNED_PATH.name} were tuned in other physics "
               f"({tuned_env_kwargs(TUNED_PATH) or 'default'}); their rows are marked tuned_in_this_physics=false "
               "(re-tune with python -m agents.tuning)")
+    default_env = _default_env_id()
     sac_runs = [(p, cfg) for p, _, algo, cfg, _ in loaded if algo == "sac" and p.name == "model.zip"]
     untrained = [] if args.no_untrained else sac_runs
-    n_oracle = len(loads) if loads is not None else 23
-    total = len(masses) + n_oracle + len(tuned) + len(loaded) + len(untrained)
-    bar = tqdm(total=total, desc="evaluating", unit="design")
-
-    sweep, best = passive_sweep(freqs, in_band, settings, masses, env_kwargs=physics, progress=lambda: bar.update(1))
-    ref = best.band_peak
-    oracle, _ = scheduled_oracle(freqs, in_band, settings, loads, env_kwargs=physics, progress=lambda: bar.update(1))
-    laws = {}
+    if loads is None:
+        loads = oracle_loads(physics)
+    # ---- every design is an independent task: in process, or over Ray (--workers / --ray-address)
+    tasks = []  # (label, kwargs of agents.model_eval.run_design)
+    common = {"freqs": freqs, "in_band": in_band, "settings": settings}
+    for m in masses:
+        tasks.append((f"passive:{m}", {"kind": "passive", "mass": float(m), "env_kwargs": physics, **common}))
+    for i, L in enumerate(loads):
+        tasks.append((f"oracle:{i}", {"kind": "controller", "ctrl": ConstantLoad(float(L)), "env_kwargs": physics,
+                                      **common}))
     for name, p in tuned.items():
-        laws[name] = evaluate_controller(CLASSICAL_LAWS[name](**p), freqs, in_band, settings, physics)
-        laws[name].params = dict(laws[name].params, tuned_in_this_physics=bool(tuned_here))
-        bar.update(1)
-    agents = []
-    for path, model, algo, cfg, norm in loaded:
+        tasks.append((f"law:{name}", {"kind": "controller", "ctrl": CLASSICAL_LAWS[name](**p), "env_kwargs": physics,
+                                      **common}))
+    agent_meta = []
+    for path, _, algo, cfg, _ in loaded:
         seed = cfg.get("seed")
-        name = f"{algo}_seed{seed}" if seed is not None else f"{algo}_{path.parent.name}"
-        group = algo
+        group = algo if (cfg.get("env_id") or ENV_1MS) == default_env else f"{algo}_{_short(cfg.get('env_id'))}"
+        name = f"{group}_seed{seed}" if seed is not None else f"{group}_{path.parent.name}"
         if path.name == "best_model.zip":
             name += "_best"
-            group = f"{algo}_best"
+            group = f"{group}_best"
         elif path.name != "model.zip":
             name += f"_{path.stem}"
-            group = f"{algo}_{path.stem}"
-        env_kwargs = agent_kwargs(cfg.get("env_kwargs") or {})
-        fr = evaluate_controller(PolicyController(model, name, norm), freqs, in_band, settings, env_kwargs)
-        fr.params = {"model": str(path), "algo": algo, "seed": seed, "vecnormalize": norm is not None}
-        agents.append((group, fr))
-        bar.update(1)
+            group = f"{group}_{path.stem}"
+        agent_meta.append(group)
+        tasks.append((f"model:{name}", {"kind": "model", "path": str(path), "name": name, **common}))
     for path, cfg in untrained:
         seed = cfg.get("seed")
-        model = _untrained_sac(cfg, seed)
-        norm = None
-        if (path.parent / "vecnormalize.pkl").exists():
-            norm = load_model(path, cfg)[3]
-        name = f"untrained_sac_seed{seed}"
-        fr = evaluate_controller(PolicyController(model, name, norm), freqs, in_band, settings,
-                                 agent_kwargs(cfg.get("env_kwargs") or {}))
-        fr.params = {"model": f"untrained initial policy of {path}", "algo": "sac", "seed": seed}
-        agents.append(("untrained_sac", fr))
-        bar.update(1)
-    bar.close()
+        base = "untrained_sac" if (cfg.get("env_id") or ENV_1MS) == default_env else \
+            f"untrained_sac_{_short(cfg.get('env_id'))}"
+        agent_meta.append(base)
+        tasks.append((f"model:{base}_seed{seed}", {"kind": "model", "path": str(path), "name": f"{base}_seed{seed}",
+                                                  "untrained": True, **common}))
+    results = _run(tasks, args)
+    sweep = [results[f"passive:{m}"] for m in masses]
+    best = min(sweep, key=lambda r: r.band_peak)
+    ref = best.band_peak
+    oracle = combine_oracle([results[f"oracle:{i}"] for i in range(len(loads))], loads, freqs, in_band)
+    laws = {}
+    for name in tuned:
+        laws[name] = results[f"law:{name}"]
+        laws[name].params = dict(laws[name].params, tuned_in_this_physics=bool(tuned_here))
+    agent_frs = [results[label] for label, kw in tasks if kw["kind"] == "model"]
+    agents = list(zip(agent_meta, agent_frs))
 
     ref_ms = float(np.mean(best.tip_amplitude[best.in_band] ** 2))
     rows = [_row(best, ref, ref_ms, damper_mass_kg=best.params["damper_mass_kg"]) | {"name": "passive_optimum"}]
@@ -475,7 +373,8 @@ def main(argv=None):
         from agents import plots
 
         best_law = min(laws.values(), key=lambda r: r.band_peak) if laws else None
-        trained = [fr for g, fr in agents if g != "untrained_sac"]
+        # the time histories replay a 1 ms agent in the 1 ms env
+        trained = [fr for g, fr in agents if not g.startswith("untrained") and fr.params.get("env_id") == ENV_1MS]
         best_agent = min(trained, key=lambda r: r.band_peak, default=None)
         agent_ctrl = None
         if best_agent is not None:

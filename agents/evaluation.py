@@ -34,6 +34,8 @@ __all__ = [
     "PASSIVE_MASSES",
     "scenario_for",
     "centrifugal_load_per_kg",
+    "oracle_loads",
+    "combine_oracle",
 ]
 
 #: passive damper masses of the sweep, kg (9 masses over the seed's 0.1-0.5 kg)
@@ -249,16 +251,26 @@ def scheduled_oracle(freqs, in_band, settings: EvalSettings, loads=None, env_kwa
     0.05-0.6 kg dampers at the scenario's rotor speed and radius, 23 values).
     """
     if loads is None:
-        loads = np.linspace(0.05, 0.6, 23) * centrifugal_load_per_kg(env_kwargs)
+        loads = oracle_loads(env_kwargs)
     runs = []
     for L in loads:
         runs.append(evaluate_controller(ConstantLoad(float(L)), freqs, in_band, settings, env_kwargs))
         if progress is not None:
             progress()
+    return combine_oracle(runs, loads, freqs, in_band), runs
+
+
+def oracle_loads(env_kwargs=None):
+    """The scheduled oracle's candidate constant loads, N: the centrifugal loads of 0.05-0.6 kg."""
+    return np.linspace(0.05, 0.6, 23) * centrifugal_load_per_kg(env_kwargs)
+
+
+def combine_oracle(runs, loads, freqs, in_band) -> FrequencyResponse:
+    """The scheduled oracle from the constant-load runs ``runs`` (one per load of ``loads``)."""
     amps = np.array([r.tip_amplitude for r in runs])
     best = np.argmin(amps, axis=0)
     pick = lambda attr: np.array([getattr(runs[j], attr)[i] for i, j in enumerate(best)])  # noqa: E731
-    fr = FrequencyResponse(
+    return FrequencyResponse(
         name="scheduled_oracle",
         frequencies=np.asarray(freqs, float),
         in_band=np.asarray(in_band),
@@ -271,4 +283,3 @@ def scheduled_oracle(freqs, in_band, settings: EvalSettings, loads=None, env_kwa
         mean_radial_load=np.asarray(loads)[best],
         params={"best_load_N": np.asarray(loads)[best].tolist()},
     )
-    return fr, runs

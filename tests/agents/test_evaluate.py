@@ -191,3 +191,40 @@ def test_iqm_summary_against_hand_values():
     assert s["worst"] == 100.0
     lo, hi = s["ci95"]
     assert lo <= 2.5 <= hi
+
+
+def test_ray_workers_give_the_in_process_results(tmp_path, run_dir):
+    """The same designs spread over an embedded Ray instance: identical numbers."""
+    pytest.importorskip("ray")
+    common = ["--quick", "--no-plots", "--no-untrained", "--models", str(run_dir)]
+    a = evaluate.main([*common, "--out", str(tmp_path / "a")])
+    b = evaluate.main([*common, "--out", str(tmp_path / "b"), "--workers", "2"])
+    ra = {r["name"]: r for r in a["controllers"]}
+    rb = {r["name"]: r for r in b["controllers"]}
+    assert ra.keys() == rb.keys()
+    for k in ra:
+        assert ra[k]["band_peak_tip_amplitude_m"] == rb[k]["band_peak_tip_amplitude_m"], k
+
+
+def test_per_cycle_model_is_evaluated_in_its_own_env(tmp_path):
+    run = Path(train.main(["--algo", "sac", "--env", "damper_env/SemiActiveDamperCycle-v0", "--seed", "0",
+                           "--log-dir", str(tmp_path), "--total-timesteps", "60", "--no-progress",
+                           "--eval-freq", "100000", "--checkpoint-freq", "100000",
+                           "--hyperparams", "learning_starts=20", "batch_size=16"]))
+    out = tmp_path / "out"
+    data = evaluate.main(["--quick", "--no-plots", "--models", str(run), "--out", str(out)])
+    rows = {r["name"]: r for r in data["controllers"]}
+    agent = [r for n, r in rows.items() if n.endswith("_seed0") and not n.startswith("untrained")]
+    assert len(agent) == 1 and agent[0]["params"]["env_id"] == "damper_env/SemiActiveDamperCycle-v0"
+    assert any(n.startswith("untrained_sac") for n in rows)
+    # the cycle env's evaluation of the run's initial policy equals evaluate_cycle_policy's
+    from agents.cycle_eval import evaluate_cycle_policy, sb3_policy
+    from agents.evaluation import EvalSettings, frequency_grid
+
+    cfg = yaml.safe_load((run / "config.yml").read_text())
+    model = evaluate._untrained_sac(cfg, 0)
+    f, b = frequency_grid(quick=True)
+    fr = evaluate_cycle_policy(sb3_policy(model), f, b, EvalSettings.quick_settings(),
+                               evaluate.agent_kwargs(cfg["env_kwargs"]))
+    untrained = [r for n, r in rows.items() if n.startswith("untrained_sac") and n.endswith("seed0")][0]
+    assert untrained["band_peak_tip_amplitude_m"] == pytest.approx(fr.band_peak, rel=1e-12)
