@@ -16,12 +16,15 @@ message that names the argument, its value and what is allowed.
 from __future__ import annotations
 
 import ast
+import contextlib
 import datetime as _dt
 import inspect
 import math
 import shutil
+import signal
 import subprocess
 import sys
+import threading
 import time
 import traceback
 from importlib import metadata
@@ -379,6 +382,42 @@ def check_config(algo: str = "sac", seed: int = 0, env_id: str = DEFAULT_ENV_ID,
     venv.close()
 
 
+def _stop_on_interrupt_callback():
+    """An SB3 callback that stops ``learn()`` at the next step once ``requested`` is set."""
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    class StopOnInterrupt(BaseCallback):
+        requested = False
+
+        def _on_step(self) -> bool:
+            return not self.requested
+
+    return StopOnInterrupt()
+
+
+@contextlib.contextmanager
+def _sigint_sets_flag(stop):
+    """SIGINT sets ``stop.requested`` and raises KeyboardInterrupt, as Python's default handler does.
+
+    The flag makes Ctrl-C reliable: Python drops an exception raised inside a ctypes callback
+    or ``__del__`` (seen while numba loads its cache), and training would go on. Ray's
+    ``cancel(force=False)`` goes through the same handler (``_thread.interrupt_main``).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        stop.requested = True
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def train_one(algo: str = "sac", seed: int = 0, env_id: str = DEFAULT_ENV_ID, total_timesteps: int | None = None,
               n_envs: int | None = None, log_dir: str = "logs", env_kwargs: dict | None = None,
               hyperparams: dict | None = None, device: str = "cpu", eval_freq: int = 20000,
@@ -449,12 +488,14 @@ def train_one(algo: str = "sac", seed: int = 0, env_id: str = DEFAULT_ENV_ID, to
             "git": git_state(),
         }
         model = build_model(algo, venv, seed, hp, device=device, tensorboard_log=str(run_dir / "tb"))
+        stop = _stop_on_interrupt_callback()
         per_env = lambda steps: max(1, steps // n_envs)  # noqa: E731  callbacks count vec steps
         callbacks = CallbackList([
             CheckpointCallback(per_env(checkpoint_freq), str(run_dir / "checkpoints"), name_prefix="model"),
             EvalCallback(eval_env, n_eval_episodes=eval_episodes, eval_freq=per_env(eval_freq),
                          best_model_save_path=str(run_dir / "best_model"), log_path=str(run_dir),
                          deterministic=True, verbose=0),
+            stop,
         ])
     except BaseException:
         shutil.rmtree(run_dir, ignore_errors=True)  # no run folder is left by a setup error
@@ -477,9 +518,12 @@ def train_one(algo: str = "sac", seed: int = 0, env_id: str = DEFAULT_ENV_ID, to
               f"config in {run_dir / 'config.yml'}", flush=True)
 
     try:
-        # from here on, Ctrl-C or a crash saves the model: config.yml marks a run that has a model
-        (run_dir / "config.yml").write_text(yaml.safe_dump(config, sort_keys=False))
-        model.learn(total_timesteps=total, callback=callbacks, progress_bar=progress, tb_log_name=algo)
+        with _sigint_sets_flag(stop):
+            # from here on, Ctrl-C or a crash saves the model: config.yml marks a run that has a model
+            (run_dir / "config.yml").write_text(yaml.safe_dump(config, sort_keys=False))
+            model.learn(total_timesteps=total, callback=callbacks, progress_bar=progress, tb_log_name=algo)
+        if stop.requested:  # the KeyboardInterrupt was swallowed; learn() stopped at the flag
+            raise KeyboardInterrupt
     except KeyboardInterrupt:
         print("\ninterrupted: saving the model before exiting", flush=True)
         finish("interrupted")

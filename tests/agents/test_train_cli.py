@@ -192,10 +192,12 @@ def test_untrained_model_builder_matches_the_start_of_a_run(tmp_path):
 
 @pytest.mark.smoke
 def test_config_records_command_git_and_versions(tmp_path):
-    run = train.main(["--log-dir", str(tmp_path), *TINY])
+    argv = ["--log-dir", str(tmp_path), *TINY, "--env-kwargs", "warmup=0.05", "privileged=false"]
+    run = train.main(argv)
     cfg = yaml.safe_load((run / "config.yml").read_text())
     assert run.name.startswith("SemiActiveDamper-v0_seed0_")
-    assert cfg["command"][1:] == ["--log-dir", str(tmp_path), *TINY]
+    assert cfg["command"][1:] == argv
+    assert cfg["env_kwargs"]["privileged"] is False  # a bool, not the string 'false'
     for name in ("damper_env", "stable_baselines3", "torch", "python", "gymnasium", "numpy", "scipy", "numba"):
         assert cfg["versions"][name], name
     git = cfg["git"]
@@ -275,3 +277,13 @@ def test_wheel_contains_package_data_and_license(tmp_path):
 def test_license_is_mit():
     text = (ROOT / "LICENSE").read_text()
     assert text.startswith("MIT License") and "Copyright (c) 2026 the damper_env developers" in text
+
+
+@pytest.mark.smoke
+def test_a_single_seed_runs_in_process_without_ray(tmp_path):
+    code = ("import sys, train; run = train.main(sys.argv[1:]); "
+            "assert 'ray' not in sys.modules, 'ray was imported'; print(run)")
+    res = subprocess.run([sys.executable, "-c", code, "--log-dir", str(tmp_path), *TINY], cwd=ROOT,
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert (Path(res.stdout.strip().splitlines()[-1]) / "model.zip").is_file()
