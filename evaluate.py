@@ -176,6 +176,15 @@ def _run(tasks, args) -> dict:
     return {r.label: r.value for r in res}
 
 
+def _scheduled_candidates(physics, quick: bool) -> list:
+    """The synchronous law's documented tuning candidates (``agents.tuning.search_space``);
+    with ``quick``, every 9th of them."""
+    from agents.tuning import search_space
+
+    cands = search_space(physics)["synchronous_modulation"]
+    return cands[::9] if quick else cands
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--models", nargs="*", default=None,
@@ -191,6 +200,9 @@ def main(argv=None):
                     help="steady window at the end of each run, s (default: 1, or 0.25 with --quick)")
     ap.add_argument("--no-untrained", action="store_true", help="skip the untrained_sac rows")
     ap.add_argument("--no-plots", action="store_true", help="write tables only")
+    ap.add_argument("--no-scheduled-synchronous", action="store_true",
+                    help="skip the scheduled_synchronous oracle (the synchronous law's tuning candidates, the best "
+                         "chosen per frequency: the longest baseline)")
     ap.add_argument("--workers", type=int, default=1,
                     help="evaluate designs in parallel as Ray tasks on an embedded local instance with this many CPUs "
                          "(default: %(default)s = in process, no Ray)")
@@ -318,6 +330,10 @@ def main(argv=None):
         agent_meta.append(base)
         tasks.append((f"model:{base}_seed{seed}", {"kind": "model", "path": str(path), "name": f"{base}_seed{seed}",
                                                   "untrained": True, **common}))
+    sched = [] if args.no_scheduled_synchronous else _scheduled_candidates(physics, args.quick)
+    for i, p in enumerate(sched):
+        tasks.append((f"sched:{i}", {"kind": "controller", "ctrl": CLASSICAL_LAWS["synchronous_modulation"](**p),
+                                     "env_kwargs": physics, **common}))
     results = _run(tasks, args)
     sweep = [results[f"passive:{m}"] for m in masses]
     best = min(sweep, key=lambda r: r.band_peak)
@@ -327,6 +343,12 @@ def main(argv=None):
     for name in tuned:
         laws[name] = results[f"law:{name}"]
         laws[name].params = dict(laws[name].params, tuned_in_this_physics=bool(tuned_here))
+    if sched:
+        from agents.evaluation import combine_per_frequency
+
+        sfr, _ = combine_per_frequency([results[f"sched:{i}"] for i in range(len(sched))], freqs, in_band,
+                                       "scheduled_synchronous", sched)
+        laws["scheduled_synchronous"] = sfr
     agent_frs = [results[label] for label, kw in tasks if kw["kind"] == "model"]
     agents = list(zip(agent_meta, agent_frs))
 
@@ -339,6 +361,12 @@ def main(argv=None):
         frs = [fr for a, fr in agents if a == group]
         rows += [_row(fr, ref, ref_ms) for fr in frs]
         rows.append(_group_row(group, frs, ref, ref_ms, best.band_peak_stress))
+    groups = [{"name": r["name"], "n_seeds": r["n_models"], "iqm_vs_passive_optimum_pct": r["vs_passive_optimum_pct_iqm"],
+               "ci95_vs_passive_optimum_pct": r["vs_passive_optimum_pct_ci95"],
+               "worst_vs_passive_optimum_pct": r["vs_passive_optimum_pct_worst"],
+               "per_seed_vs_passive_optimum_pct": r["vs_passive_optimum_pct_per_seed"],
+               "seeds": r["params"]["seeds"]}
+              for r in rows if "n_models" in r]
     summary = {
         "env_id": "damper_env/SemiActiveDamper-v0",
         "settings": {"duration_s": settings.duration, "window_s": settings.window, "quick": settings.quick,
@@ -346,6 +374,7 @@ def main(argv=None):
                      "metric": "half peak-to-peak of the absolute tip displacement, larger blade"},
         "env_kwargs": physics,
         "controllers": rows,
+        "groups": groups,
         "wall_time_s": round(time.time() - t0, 1),
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=float))
@@ -372,7 +401,8 @@ def main(argv=None):
     if not args.no_plots:
         from agents import plots
 
-        best_law = min(laws.values(), key=lambda r: r.band_peak) if laws else None
+        fixed = {k: v for k, v in laws.items() if k in tuned}
+        best_law = min(fixed.values(), key=lambda r: r.band_peak) if fixed else None
         # the time histories replay a 1 ms agent in the 1 ms env
         trained = [fr for g, fr in agents if not g.startswith("untrained") and fr.params.get("env_id") == ENV_1MS]
         best_agent = min(trained, key=lambda r: r.band_peak, default=None)

@@ -36,6 +36,7 @@ __all__ = [
     "centrifugal_load_per_kg",
     "oracle_loads",
     "combine_oracle",
+    "combine_per_frequency",
 ]
 
 #: passive damper masses of the sweep, kg (9 masses over the seed's 0.1-0.5 kg)
@@ -267,11 +268,21 @@ def oracle_loads(env_kwargs=None):
 
 def combine_oracle(runs, loads, freqs, in_band) -> FrequencyResponse:
     """The scheduled oracle from the constant-load runs ``runs`` (one per load of ``loads``)."""
+    fr, best = combine_per_frequency(runs, freqs, in_band, "scheduled_oracle")
+    fr.mean_radial_load = np.asarray(loads)[best]
+    fr.params = {"best_load_N": np.asarray(loads)[best].tolist()}
+    return fr
+
+
+def combine_per_frequency(runs, freqs, in_band, name: str, candidates=None):
+    """An oracle that picks, at each frequency, the run of ``runs`` with the smallest tip
+    amplitude: (FrequencyResponse, index of the chosen run per frequency). With
+    ``candidates`` (the parameters of each run), ``params`` lists the chosen ones."""
     amps = np.array([r.tip_amplitude for r in runs])
     best = np.argmin(amps, axis=0)
     pick = lambda attr: np.array([getattr(runs[j], attr)[i] for i, j in enumerate(best)])  # noqa: E731
-    return FrequencyResponse(
-        name="scheduled_oracle",
+    fr = FrequencyResponse(
+        name=name,
         frequencies=np.asarray(freqs, float),
         in_band=np.asarray(in_band),
         tip_amplitude=pick("tip_amplitude"),
@@ -280,6 +291,8 @@ def combine_oracle(runs, loads, freqs, in_band) -> FrequencyResponse:
         friction_energy_per_cycle=pick("friction_energy_per_cycle"),
         friction_force_amplitude=pick("friction_force_amplitude"),
         actuator_work_per_cycle=pick("actuator_work_per_cycle"),
-        mean_radial_load=np.asarray(loads)[best],
-        params={"best_load_N": np.asarray(loads)[best].tolist()},
+        mean_radial_load=pick("mean_radial_load"),
+        params={} if candidates is None else {"oracle": True,
+                                              "best_params_per_frequency": [candidates[j] for j in best]},
     )
+    return fr, best

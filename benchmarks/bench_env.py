@@ -1,6 +1,6 @@
 """Benchmark of the Gymnasium layer: single-env step cost and vector-env throughput.
 
-Run:  python benchmarks/bench_env.py   (writes benchmarks/results_env.json)
+Run:  python benchmarks/bench_env.py   (writes benchmarks/results_env.json; --out PATH writes elsewhere)
 
 Measured (all in one run, the compared variants interleaved repeat by repeat so that
 machine load affects both alike; medians over the repeats):
@@ -138,7 +138,13 @@ def bench_vector(n, rng, kind="random"):
     }
 
 
-def main():
+def main(argv=None):
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default=str(OUT),
+                    help="where to write the JSON (default: %(default)s, the tracked file the README quotes)")
+    out = pathlib.Path(ap.parse_args(argv).out)
     rng = np.random.default_rng(0)
     load0 = os.getloadavg()
     singles = [bench_single(rng, k) for k in ("smooth", "random")]
@@ -172,8 +178,8 @@ def main():
         "single_env": singles,
         "vector_env": vec,
     }
-    OUT.write_text(json.dumps(res, indent=2))
-    print(f"wrote {OUT}")
+    out.write_text(json.dumps(res, indent=2))
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Benchmark of the physics core against two straightforward references.
 
-Run:  python benchmarks/bench_physics.py   (writes benchmarks/results_physics.json)
+Run:  python benchmarks/bench_physics.py   (writes benchmarks/results_physics.json; --out PATH writes elsewhere)
 
 Default model (mass 0.2 kg, 23.5 Hz, 120 N/m, 6 elements per blade, the default substep of
 ``build_model``). Measured:
@@ -139,7 +139,13 @@ def rk4(rhs, y0, h, n_steps):
     return out
 
 
-def main():
+def main(argv=None):
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default=str(OUT),
+                    help="where to write the JSON (default: %(default)s, the tracked file the README quotes)")
+    out = pathlib.Path(ap.parse_args(argv).out)
     sc = ScenarioParams()
     ex = sc.excitation
     tracemalloc.start()
@@ -226,7 +232,7 @@ def main():
         tracemalloc_peak_MB=peak / 2**20,
         max_rss_MB=rss,
     )
-    OUT.write_text(json.dumps(res, indent=2, default=str))
+    out.write_text(json.dumps(res, indent=2, default=str))
     print("physics core benchmark (default model, 1 env, 1 core)")
     print(f"{'':34s}{'wall s / sim s':>16s}{'sim s / wall s':>16s}{'x slower':>10s}")
     print(f"{f'ours (exact-exp, h={h:g})':34s}{ours:16.4g}{1 / ours:16.4g}{1.0:10.1f}")
@@ -242,7 +248,7 @@ def main():
     print(f"RK4: max |eig| {np.abs(lam).max():.3g} 1/s; tip max deviation from ours over {n_rk * h_rk:.3g} s: {100 * rk_err:.3g} %")
     print(f"our steady tip amplitude (0.6-1 s) {amp_ours:.5g} m")
     print(f"model build {build_time:.3f} s; tracemalloc peak {peak / 2**20:.1f} MB; max RSS {rss:.0f} MB")
-    print(f"wrote {OUT}")
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

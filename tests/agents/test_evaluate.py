@@ -161,6 +161,7 @@ def test_summary_band_peaks_recomputed_from_info(tmp_path, run_dir):
     1 s window (the quick 0.6 s runs are not steady, so they depend on the start phase)."""
     out = tmp_path / "out"
     evaluate.main(["--quick", "--duration", "3", "--window", "1", "--no-plots", "--no-untrained",
+                   "--no-scheduled-synchronous",
                    "--models", str(run_dir), "--out", str(out)])
     data = json.loads((out / "summary.json").read_text())
     assert data["env_kwargs"] == {"excitation_amplitude": 60.0}
@@ -179,8 +180,12 @@ def test_summary_band_peaks_recomputed_from_info(tmp_path, run_dir):
 
     peak = _band_peak_from_info({"excitation_amplitude": 60.0}, st, sync)
     assert peak == pytest.approx(rows["synchronous_modulation"]["band_peak_tip_amplitude_m"], rel=0.02)
-    # the agent's row exists, evaluated in its own physics
+    # the agent's row exists, evaluated in its own physics, with its group in "groups"
     assert "sac_seed0" in rows
+    (g,) = [g for g in data["groups"] if g["name"] == "sac"]
+    assert g["n_seeds"] == 1 and g["per_seed_vs_passive_optimum_pct"] == [rows["sac_seed0"]["vs_passive_optimum_pct"]]
+    assert g["worst_vs_passive_optimum_pct"] == g["iqm_vs_passive_optimum_pct"]
+
     assert rows["lyapunov_switching"]["params"]["tuned_in_this_physics"] is False
 
 
@@ -228,3 +233,21 @@ def test_per_cycle_model_is_evaluated_in_its_own_env(tmp_path):
                                evaluate.agent_kwargs(cfg["env_kwargs"]))
     untrained = [r for n, r in rows.items() if n.startswith("untrained_sac") and n.endswith("seed0")][0]
     assert untrained["band_peak_tip_amplitude_m"] == pytest.approx(fr.band_peak, rel=1e-12)
+
+
+def test_per_frequency_oracle_takes_the_minimum_at_each_frequency():
+    from agents.evaluation import FrequencyResponse, combine_per_frequency
+
+    f = np.array([1.0, 2.0, 3.0])
+
+    def fr(amps, tag):
+        n = len(amps)
+        return FrequencyResponse(tag, f, np.ones(n, bool), np.array(amps), np.c_[amps, amps], np.array(amps) * 10,
+                                 np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n), np.full(n, float(len(tag))))
+
+    runs = [fr([3.0, 1.0, 5.0], "a"), fr([2.0, 4.0, 6.0], "bb"), fr([9.0, 9.0, 0.5], "ccc")]
+    out, best = combine_per_frequency(runs, f, np.ones(3, bool), "oracle", candidates=["A", "B", "C"])
+    np.testing.assert_array_equal(out.tip_amplitude, [2.0, 1.0, 0.5])
+    np.testing.assert_array_equal(out.root_stress, [20.0, 10.0, 5.0])
+    assert out.params["best_params_per_frequency"] == ["B", "A", "C"]
+    assert out.band_peak == 2.0
