@@ -25,6 +25,8 @@ __all__ = [
     "LyapunovSwitching",
     "HomogeneousFriction",
     "SynchronousModulation",
+    "TwicePerCycleModulation",
+    "StickRelease",
     "PolicyController",
     "load_to_action",
     "CLASSICAL_LAWS",
@@ -134,6 +136,60 @@ class SynchronousModulation(Controller):
         return np.clip(load_to_action(load, self.max_load), -1.0, 1.0)
 
 
+@dataclasses.dataclass
+class TwicePerCycleModulation(Controller):
+    """Normal load modulated at twice the excitation frequency, locked to the engine-order phase.
+
+    N(t) = N0 + A cos(2 theta(t) + phi): two load peaks per cycle, the smooth counterpart of
+    a switching law's two switches per cycle (high while the damper slips, low near the
+    reversals). Varying the normal load of a friction damper within the cycle is the
+    semi-active friction damping of Lane, Ferri & Heck (1992, "Vibration control using
+    semi-active friction damping", ASME DE-Vol. 49); this harmonic, phase-locked form is
+    ours. Unlike the once-per-cycle law its load has no component at the excitation
+    frequency, so it pumps less energy into the blades through the wedge.
+    Parameters: mean ``mean`` N0 (N), amplitude ``amplitude`` A (N), phase ``phase`` (rad).
+    """
+
+    mean: float
+    amplitude: float
+    phase: float
+    name: str = "twice_per_cycle_modulation"
+
+    def __call__(self, obs):
+        s1, c1 = obs[:, 5], obs[:, 6]
+        c2 = c1 * c1 - s1 * s1  # cos 2 theta
+        s2 = 2.0 * s1 * c1  # sin 2 theta
+        c, s = math.cos(self.phase), math.sin(self.phase)
+        load = self.mean + self.amplitude * (c2 * c - s2 * s)
+        return np.clip(load_to_action(load, self.max_load), -1.0, 1.0)
+
+
+@dataclasses.dataclass
+class StickRelease(Controller):
+    """Stick-release switching: high load while the platforms' relative velocity is small,
+    low load otherwise.
+
+    Near a reversal of the platforms' relative motion (|xdot_rel| below ``threshold``) the
+    faces are about to stick or are stuck; the high load clamps them, so the blades load
+    the contact springs, and the low load afterwards releases the stored strain energy into
+    slip, where friction dissipates it. A switched normal load of this kind is the
+    piezoelectric friction damper of Unsal, Niezrecki & Crane (2004, "Two semi-active
+    approaches for vibration isolation: piezoelectric friction damper and magnetorheological
+    damper", IEEE Int. Conf. Mechatronics); the velocity-threshold form is ours.
+    Parameters: ``high`` and ``low`` loads (N), ``threshold`` on |obs[1]| (the relative
+    velocity in units of 1e-4 m x 2 pi 25 Hz, i.e. 15.7 mm/s).
+    """
+
+    high: float
+    low: float
+    threshold: float
+    name: str = "stick_release"
+
+    def __call__(self, obs):
+        stick = np.abs(obs[:, 1]) < self.threshold
+        return np.where(stick, load_to_action(self.high, self.max_load), load_to_action(self.low, self.max_load))
+
+
 class PolicyController(Controller):
     """A trained SB3 policy, deterministic.
 
@@ -161,4 +217,6 @@ CLASSICAL_LAWS = {
     "lyapunov_switching": LyapunovSwitching,
     "homogeneous_friction": HomogeneousFriction,
     "synchronous_modulation": SynchronousModulation,
+    "twice_per_cycle_modulation": TwicePerCycleModulation,
+    "stick_release": StickRelease,
 }

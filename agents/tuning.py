@@ -19,7 +19,7 @@ import numpy as np
 from .controllers import CLASSICAL_LAWS
 from .evaluation import EvalSettings, centrifugal_load_per_kg, evaluate_controller
 
-__all__ = ["search_space", "tune", "TUNED_PATH", "load_tuned", "tuned_env_kwargs"]
+__all__ = ["search_space", "reduced_space", "tune", "TUNED_PATH", "load_tuned", "tuned_env_kwargs"]
 
 TUNED_PATH = Path(__file__).with_name("tuned_laws.json")
 
@@ -46,6 +46,36 @@ def search_space(env_kwargs=None) -> dict:
                 np.linspace(0, 2 * np.pi, 12, endpoint=False)
             )
         ],
+        "twice_per_cycle_modulation": [
+            {"mean": kg(m), "amplitude": kg(a), "phase": float(p)}
+            for m, a, p in itertools.product(
+                [0.2, 0.3, 0.4], [0.05, 0.1, 0.2], np.linspace(0, 2 * np.pi, 8, endpoint=False)
+            )
+        ],
+        "stick_release": [
+            {"high": kg(h), "low": kg(lo), "threshold": float(t)}
+            for h, lo, t in itertools.product([0.3, 0.5], [0.0, 0.1, 0.2], [0.25, 0.5, 1.0])
+        ],
+    }
+
+
+def reduced_space(env_kwargs=None) -> dict:
+    """A coarse subset of ``search_space`` (about a quarter of the candidates) for a quick
+    tuning: every law, fewer loads and phases."""
+    full = search_space(env_kwargs)
+    per_kg = centrifugal_load_per_kg(env_kwargs)
+    near = lambda x, ms: any(abs(x - m * per_kg) < 1e-6 * per_kg for m in ms)  # noqa: E731
+    phases4 = np.linspace(0, 2 * np.pi, 4, endpoint=False)
+    on_grid = lambda p: np.min(np.abs(np.angle(np.exp(1j * (p - phases4))))) < 1e-9  # noqa: E731
+    return {
+        "lyapunov_switching": [c for c in full["lyapunov_switching"] if near(c["high"], [0.2, 0.3, 0.5])],
+        "homogeneous_friction": [c for c in full["homogeneous_friction"] if near(c["gain"], [0.05, 0.2])],
+        "synchronous_modulation": [c for c in full["synchronous_modulation"]
+                                   if near(c["mean"], [0.3, 0.4]) and near(c["amplitude"], [0.1, 0.2])
+                                   and on_grid(c["phase"])],
+        "twice_per_cycle_modulation": [c for c in full["twice_per_cycle_modulation"]
+                                       if near(c["amplitude"], [0.1, 0.2]) and on_grid(c["phase"])],
+        "stick_release": [c for c in full["stick_release"] if near(c["low"], [0.0, 0.2])],
     }
 
 
@@ -54,15 +84,16 @@ def tuning_grid():
     return f, np.ones(f.size, bool)
 
 
-def tune(settings: EvalSettings | None = None, progress: bool = True, env_kwargs=None) -> dict:
+def tune(settings: EvalSettings | None = None, progress: bool = True, env_kwargs=None, space=None) -> dict:
     """Grid-search every law on the tuning grid in the env built with ``env_kwargs``; the
-    objective is the band peak of the absolute tip amplitude (``agents.evaluation``)."""
+    objective is the band peak of the absolute tip amplitude (``agents.evaluation``).
+    ``space``: {law: candidates} (default ``search_space(env_kwargs)``)."""
     settings = settings or EvalSettings(duration=2.5, window=0.8)
     freqs, in_band = tuning_grid()
     out = {"settings": {"duration_s": settings.duration, "window_s": settings.window,
                         "frequencies_hz": freqs.tolist(), "metric": "absolute tip, half peak-to-peak"},
            "env_kwargs": dict(env_kwargs or {}), "laws": {}}
-    space = search_space(env_kwargs)
+    space = search_space(env_kwargs) if space is None else space
     total = sum(len(v) for v in space.values())
     try:
         from tqdm import tqdm
@@ -98,9 +129,17 @@ def tuned_env_kwargs(path: Path = TUNED_PATH) -> dict:
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--out", default=str(TUNED_PATH))
+    ap.add_argument("--env-kwargs", nargs="*", default=[], metavar="K=V",
+                    help="env arguments to tune in, e.g. actuation=dissipative")
+    ap.add_argument("--reduced", action="store_true", help="the coarse grid of reduced_space")
     args = ap.parse_args(argv)
+    from .training import parse_kv
+
+    env_kwargs = parse_kv(args.env_kwargs, "--env-kwargs")
     t = time.time()
-    res = tune()
+    res = tune(env_kwargs=env_kwargs, space=reduced_space(env_kwargs) if args.reduced else None)
+    if args.reduced:
+        res["grid"] = "reduced"
     res["wall_time_s"] = round(time.time() - t, 1)
     Path(args.out).write_text(json.dumps(res, indent=1))
     for law, v in res["laws"].items():

@@ -161,8 +161,8 @@ def make_config(
     physics: dict | None = None,
 ) -> EnvConfig:
     """Validate the env arguments (see ``SemiActiveDamperEnv``) and build the config."""
-    if not isinstance(actuation, str) or actuation not in ("semi-active", "passive"):
-        raise ValueError(f"actuation={actuation!r} must be 'semi-active' or 'passive'")
+    if not isinstance(actuation, str) or actuation not in ("semi-active", "dissipative", "passive"):
+        raise ValueError(f"actuation={actuation!r} must be 'semi-active', 'dissipative' or 'passive'")
     if not isinstance(start, str) or start not in ("settled", "rest"):
         raise ValueError(f"start={start!r} must be 'settled' or 'rest'")
     privileged = check_bool("privileged", privileged)
@@ -289,7 +289,9 @@ class DamperSim:
         sc = cfg.scenario
         self.f_c = float(self.model.const_force[self.model.radial_dof])  # N, outward
         self.max_load = sc.actuator.max_load
-        self.semi_active = cfg.actuation == "semi-active"
+        # the action sets the load in both actuated modes; "dissipative" clips it in the core
+        self.semi_active = cfg.actuation in ("semi-active", "dissipative")
+        self.dissipative = cfg.actuation == "dissipative"
         if cfg.feedforward is not None:  # (N0, A cos phi, A sin phi), N
             mean, amp, phase = cfg.feedforward
             self._ff = (mean, amp * math.cos(phase), amp * math.sin(phase))
@@ -389,7 +391,8 @@ class DamperSim:
         if self.semi_active:
             self.command = self.command_from_action(actions)
         core.step_and_measure(self.model, self.states, self.command, self.exc, self.cfg.substeps, self.msq,
-                              self.tip_mean, self.mean_rate, self.statics, self.meas, self._obs_map, self.obs)
+                              self.tip_mean, self.mean_rate, self.statics, self.meas, self._obs_map, self.obs,
+                              self.dissipative)
         return self.msq
 
     # -- measurements ---------------------------------------------------------------
@@ -496,6 +499,23 @@ class SemiActiveDamperEnv(gym.Env):
     ``ValueError``; strings (even ``"5"``), bools, complex numbers, dicts and other objects
     raise ``TypeError`` (a bool is not a load command).
 
+    ``actuation="dissipative"`` takes the same action, but the achieved actuator load P
+    (the load beyond the damper's own centrifugal load, outward positive) never does
+    positive work on the system: P v_r <= 0 with v_r the wedge's radial velocity. The core
+    enforces it within every piece of a substep (``damper_env.physics.core.advance``,
+    ``dissipative``): a piece is taken with the largest admissible fraction of the command,
+    and a load of the wrong sign for v_r is released to 0, so ``info["actuator_work"]``
+    never increases (it is the energy the device absorbs). Hardware: a controllable brake
+    in the load path between disc and wedge (a friction or magnetorheological brake on a
+    radial rod) whose clamping sets the largest load it can hold and which can only resist
+    the wedge's radial motion, never drive it (a piezo stack behind a one-way clutch
+    qualifies only as a clamp that never extends while the clutch holds). Limits: the
+    device cannot raise the load faster than the wedge's own inward motion allows (the
+    contacts are stiff, so any load rise pushes the wedge outward and is clipped), it has
+    to drop the load at every reversal of v_r, and here its holding force is emulated by
+    the lagged load, piece by piece, so its dynamics depend on the substep (see ``advance``);
+    ``feedforward`` needs ``"semi-active"``.
+
     With ``feedforward={"mean": N0, "amplitude": A, "phase": phi}`` (N, N, rad) the action
     is a correction to a load schedule locked to the engine-order phase theta (obs 5-6):
     ``P_cmd = N0 + A cos(theta + phi) + a max_load / 2``, saturated to [0, max_load]. With
@@ -590,7 +610,7 @@ class SemiActiveDamperEnv(gym.Env):
     load whose static tip deflection is 1/250 of the blade length, 2.6 kN/m by default;
     with the damper released at resonance the tip then reaches about 11 % of the blade
     length, and beyond it the linear beam model means nothing), ``actuation``
-    (``"semi-active"`` or ``"passive"``), ``n_elements`` (per blade, default 6; a multiple
+    (``"semi-active"``, ``"dissipative"`` (see Action Space) or ``"passive"``), ``n_elements`` (per blade, default 6; a multiple
     of 6 up to 60 so that the platform at 0.2 m sits on a node), ``control_period`` (s,
     default 1e-3, in [5e-5, 0.02], a multiple of the 0.5 ms substep or shorter than it),
     ``start`` (``"settled"``/``"rest"``), ``warmup`` (s, in [0, 60]), ``privileged`` (a

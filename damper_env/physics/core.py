@@ -27,6 +27,10 @@ __all__ = [
 
 OPEN, STICK, SLIP_POS, SLIP_NEG = 0, 1, 2, 3
 MAX_ITER = 8
+#: dissipative actuator: bisections of the admissible command in a constrained piece
+DISS_BISECT = 8
+#: dissipative actuator: halve constrained pieces (and re-engagements) down to 1/8 substep
+DISS_LOCATE = False
 
 
 class DivergenceError(RuntimeError):
@@ -46,8 +50,13 @@ def _face_forces(kn, kt, cn, ct, mu, st, p, sf, pd, sd, z):
 
 
 @numba.njit(cache=True, fastmath=True)
-def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc, msq, hist):
-    """Advance every state ``n_sub`` substeps of ``h``. See ``advance``."""
+def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc, msq, hist,
+             diss, ivr):
+    """Advance every state ``n_sub`` substeps of ``h``. See ``advance``.
+
+    ``diss``: the dissipative actuation (``advance(..., dissipative=True)``), with ``ivr`` the
+    state index of the wedge's radial velocity; ``diss=False`` is the force actuator.
+    """
     n_env = states.shape[0]
     n_lev = phi.shape[0] - 1
     units = 1 << n_lev
@@ -99,6 +108,16 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                 lv = 0
                 while done % (units >> lv) != 0:
                     lv += 1
+                # the achieved load p0e and the command pce the piece runs with (the force
+                # actuator: the state's load and the command as given); for the dissipative
+                # actuator, the search over pce = s_cur * pc (see ``advance``)
+                p0e = st[2 * n]
+                pce = pc
+                phase = 0
+                s_cur = 1.0
+                s_lo = 0.0
+                s_hi = 1.0
+                n_bis = 0
                 while True:
                     hl = h / (1 << lv)
                     t0 = st[it]
@@ -108,7 +127,17 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                     rrt = (amp * math.cos(om * (t0 + hl) + phr) - fr0) / hl
                     for j in range(nx):
                         zeta[j] = st[j]
-                    zeta[nx] = pc
+                    if diss:
+                        vr0 = st[ivr]
+                        p0e = st[2 * n]
+                        if phase == 3 or p0e * vr0 > 0.0:
+                            p0e = 0.0
+                        if phase == 3 or pc * vr0 > 0.0:
+                            pce = 0.0
+                        else:
+                            pce = s_cur * pc
+                        zeta[2 * n] = p0e
+                    zeta[nx] = pce
                     zeta[nx + 1] = 1.0
                     zeta[nx + 2] = zp[0]
                     zeta[nx + 3] = zp[1]
@@ -179,7 +208,61 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                         status[0] = start[0]
                         status[1] = start[1]
                         lv += 1
+                        phase = 0
+                        s_cur = 1.0
                         continue
+                    if diss and (p0e != 0.0 or pce != 0.0 or pc != 0.0):
+                        v1 = xnew[ivr]
+                        rmd = rows[lv, mode]
+                        r4 = 0.0
+                        r5 = 0.0
+                        for j in range(nz):
+                            r4 += rmd[4, j] * zeta[j]
+                            r5 += rmd[5, j] * zeta[j]
+                        w_try = pce * r4 + (p0e - pce) * r5
+                        # admissible: no net positive work over the piece and no push along
+                        # the velocity at its end
+                        ok = w_try <= 0.0 and xnew[2 * n] * v1 <= 0.0
+                        nxt = -1
+                        if phase == 0:
+                            if ok:
+                                if DISS_LOCATE and pce == 0.0 and pc * v1 <= 0.0 and pc * vr0 > 0.0 and lv < n_lev:
+                                    nxt = 4  # a released command became admissible: locate it
+                            elif pce == 0.0:
+                                nxt = 3
+                            elif DISS_LOCATE and lv < n_lev:
+                                nxt = 4
+                            else:
+                                nxt = 1
+                                s_lo = 0.0
+                                s_hi = 1.0
+                                n_bis = 0
+                        elif phase == 1:
+                            if ok:
+                                s_lo = s_cur
+                            else:
+                                s_hi = s_cur
+                            if n_bis < DISS_BISECT:
+                                nxt = 1
+                            elif not (ok and s_cur == s_lo):
+                                nxt = 2
+                        elif phase == 2 and not ok:
+                            nxt = 3
+                        if nxt == 4:
+                            status[0] = start[0]
+                            status[1] = start[1]
+                            lv += 1
+                            continue
+                        if nxt >= 0:
+                            status[0] = start[0]
+                            status[1] = start[1]
+                            phase = nxt
+                            if nxt == 1:
+                                s_cur = 0.5 * (s_lo + s_hi)
+                                n_bis += 1
+                            elif nxt == 2:
+                                s_cur = s_lo
+                            continue
                     break
                 if not settled:
                     st[ius] += 1.0
@@ -201,8 +284,7 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                     for j in range(nz):
                         s += rm[q, j] * zeta[j]
                     rr[q] = s
-                p0 = st[2 * n]
-                w_act = pc * rr[4] + (p0 - pc) * rr[5]
+                w_act = pce * rr[4] + (p0e - pce) * rr[5]
                 w_ext = fl0 * rr[0] + fr0 * rr[1] + rl * rr[2] + rrt * rr[3] + w_act + rr[6]
                 qm = quads[lv, mode]
                 dm = 0.0
@@ -256,6 +338,8 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                 hist[e, k, 8] = st[2 * n]
                 hist[e, k, 9] = g[1]
                 hist[e, k, 10] = g[3]
+                hist[e, k, 11] = st[iwa]
+                hist[e, k, 12] = st[ivr]
         for f in range(2):
             st[ist + f] = float(status[f])
         msq[e, 0] = acc0 / n_sub
@@ -277,6 +361,8 @@ HIST_FIELDS = (
     "actuator_load",  # N
     "tangential_gap_left",  # s, m (relative tangential displacement of the face)
     "tangential_gap_right",  # m
+    "actuator_work",  # J, the actuator's work since reset (the state's ledger entry)
+    "radial_velocity",  # m/s, the wedge's radial velocity v_r (outward positive)
 )
 
 
@@ -327,7 +413,7 @@ def initial_state(model: DamperModel, actuator_load=0.0, n_env: int = 1) -> np.n
 
 
 def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int, history: bool = False,
-            tip_mean=None, mean_rate: float = 0.0):
+            tip_mean=None, mean_rate: float = 0.0, dissipative: bool = False):
     """Advance states in place by ``n_sub`` substeps of ``model.substep`` s.
 
     Args:
@@ -343,6 +429,24 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
             ``mean += alpha (tip - mean)`` after every substep (an exponential moving
             average with time constant ``-substep / log(1 - alpha)``); 0 keeps ``tip_mean``
             fixed.
+        dissipative: the strictly dissipative actuator (the env's ``actuation="dissipative"``):
+            the achieved load P never does net positive work P v_r on any piece (v_r the
+            wedge's radial velocity, outward positive). Each piece of a substep is first
+            taken with the command as given (the force actuator); if its load did net
+            positive work over the piece, or pushes along v_r at its end, the piece is
+            retaken with the command scaled by s in [0, 1), the largest s found by
+            ``DISS_BISECT`` bisections for which neither happens (a clipped-optimal law,
+            Dyke et al. 1996, that saturates to the admissible set instead of switching
+            off). A load of the wrong sign for v_r at the piece's start is released (the
+            achieved load set to 0 and the command taken as 0), and a piece that is
+            inadmissible even at s = 0 is retaken released. So every piece's actuator work
+            is <= 0 and the ledger's ``w_act`` never increases; the positive power left
+            is inside pieces whose net is negative. The load follows the command through
+            the actuator's lag, so the scheme emulates a brake's holding force only as
+            fast as the lag allows: its dynamics depend on the substep (measured: at
+            0.5 ms the load holds up to about 3 kN over the inward half-cycles of the
+            tuned synchronous law; at 0.25 ms and finer, where a piece is shorter than the
+            lag, it is mostly released; see ``tests/physics/test_dissipative.py``).
 
     Returns:
         (tip_measures (n_env, 4), history or None): the mean over the substeps of
@@ -381,6 +485,8 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
         exc,
         msq,
         hist,
+        bool(dissipative),
+        model.n_dof + model.radial_dof,
     )
     if not msq.max() < sc.beam.length**2:  # also catches NaN
         bad = np.flatnonzero(~np.isfinite(msq).all(1) | (msq > sc.beam.length**2).any(1))
@@ -498,9 +604,9 @@ def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc
 
 @numba.njit(cache=True)
 def _advance_measure(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc,
-                     msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs):
+                     msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr):
     _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc, msq,
-             np.empty((0, 0, 0)))
+             np.empty((0, 0, 0)), diss, ivr)
     _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc, out, oidx, oscale, ooff, obs)
     worst = 0.0
     for e in range(msq.shape[0]):
@@ -513,11 +619,11 @@ def _advance_measure(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alp
 
 
 def step_and_measure(model: DamperModel, states, command, exc, n_sub: int, msq, tip_mean, mean_rate, statics,
-                     meas, obs_map, obs):
+                     meas, obs_map, obs, dissipative: bool = False):
     """``advance`` then ``measure`` in one compiled call, without argument conversion (the
     env's hot path). ``command`` (n_env,), ``exc`` (n_env, 4) and ``tip_mean`` (n_env, 2, see
-    ``advance``) must be contiguous float64; the tip measures go into ``msq`` (n_env, 4).
-    Raises ``DivergenceError``."""
+    ``advance``) must be contiguous float64; the tip measures go into ``msq`` (n_env, 4);
+    ``dissipative`` as in ``advance``. Raises ``DivergenceError``."""
     sc = model.scenario
     wl, _, wr, _ = model.platform_dofs
     worst = _advance_measure(
@@ -526,6 +632,7 @@ def step_and_measure(model: DamperModel, states, command, exc, n_sub: int, msq, 
         model.substep, model.n_dof, model.tip_dofs[0], model.tip_dofs[1], tip_mean, float(mean_rate), n_sub,
         states, command, exc, msq, model.mass, model.stiffness, wl, wr,
         float(model.const_force[model.radial_dof]), statics, meas, *obs_map, obs,
+        bool(dissipative), model.n_dof + model.radial_dof,
     )
     if not worst < sc.beam.length**2:
         raise _divergence(model, "")
