@@ -120,9 +120,11 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--hyperparams", nargs="*", default=[], metavar="K=V",
                     help="hyperparameters, on top of the YAML's")
     ap.add_argument("--device", default="cpu", help="torch device (cpu: the nets are small)")
-    ap.add_argument("--eval-freq", type=_int_at_least(1), default=20000, help="timesteps between evaluations")
+    ap.add_argument("--eval-freq", type=_int_at_least(1), default=None,
+                    help="timesteps between evaluations (None: a twentieth of the budget, 20000 for the 1 ms env's 400k)")
     ap.add_argument("--eval-episodes", type=_int_at_least(1), default=8, help="episodes per evaluation")
-    ap.add_argument("--checkpoint-freq", type=_int_at_least(1), default=50000, help="timesteps between checkpoints")
+    ap.add_argument("--checkpoint-freq", type=_int_at_least(1), default=None,
+                    help="timesteps between checkpoints (None: a tenth of the budget)")
     ap.add_argument("--vec-env", choices=("native", "dummy"), default="native",
                     help="native: batched physics (SB3VecEnv); dummy: make_vec_env of single envs")
     ap.add_argument("--threads", type=_int_at_least(1), default=1, help="torch threads (1 is fastest for small nets)")

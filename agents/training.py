@@ -266,7 +266,82 @@ def make_envs(n_envs: int, seed: int, env_kwargs: dict, vec: str, evaluation: bo
         return SB3VecEnv(num_envs=n_envs, seed=seed, reseed_on_reset=evaluation, **env_kwargs), VecMonitor
     from stable_baselines3.common.env_util import make_vec_env
 
-    return make_vec_env(env_id, n_envs=n_envs, seed=seed, env_kwargs=env_kwargs), _vec_monitor_over_monitor
+    venv = make_vec_env(env_id, n_envs=n_envs, seed=seed, env_kwargs=env_kwargs)
+    if evaluation:
+        venv = _reseed_on_reset(venv, seed)
+    return venv, _vec_monitor_over_monitor
+
+
+def _reseed_on_reset(venv, seed: int):
+    """A VecEnv wrapper that reseeds ``venv`` with ``seed`` before every reset, so that an
+    evaluation env replays the same episodes (frequencies, phases) at every evaluation."""
+    from stable_baselines3.common.vec_env import VecEnvWrapper
+
+    class ReseedOnReset(VecEnvWrapper):
+        def reset(self):
+            self.venv.seed(seed)
+            return self.venv.reset()
+
+        def step_wait(self):
+            return self.venv.step_wait()
+
+    return ReseedOnReset(venv)
+
+
+class _ConstantPolicy:
+    """An object with SB3's ``predict`` that always returns one action (for ``evaluate_policy``)."""
+
+    def __init__(self, action):
+        self.action = np.asarray(action, np.float32).reshape(1, -1)
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        return np.repeat(self.action, len(obs), axis=0), None
+
+
+def passive_eval_return(env_id: str, env_kwargs: dict, eval_env, n_episodes: int) -> float:
+    """Mean return of the passive damper (the env's ``passive_action()``: the constant action
+    that holds the damper's own centrifugal load) on the evaluation episodes of ``eval_env``,
+    the same episodes EvalCallback scores the agent on."""
+    import gymnasium as gym
+    from stable_baselines3.common.evaluation import evaluate_policy
+
+    import damper_env  # noqa: F401
+
+    env = gym.make(env_id, **env_kwargs)
+    action = env.unwrapped.passive_action()
+    env.close()
+    mean, _ = evaluate_policy(_ConstantPolicy(action), eval_env, n_eval_episodes=n_episodes, deterministic=True,
+                              warn=False)
+    return float(mean)
+
+
+def plot_learning_curve(run_dir: Path, passive_return: float | None) -> Path | None:
+    """``learning_curve.png`` in the run folder: EvalCallback's mean return against steps, with
+    the passive damper's return on the same episodes."""
+    path = Path(run_dir) / "evaluations.npz"
+    if not path.exists():
+        return None
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    d = np.load(path)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    r = d["results"]
+    ax.plot(d["timesteps"], r.mean(1), "o-", label="agent (mean of the evaluation episodes)")
+    ax.fill_between(d["timesteps"], r.min(1), r.max(1), alpha=0.2)
+    if passive_return is not None:
+        ax.axhline(passive_return, color="k", ls="--", label="passive damper, same episodes")
+    ax.set_xlabel("training steps")
+    ax.set_ylabel("evaluation return")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    out = Path(run_dir) / "learning_curve.png"
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+    return out
 
 
 def _vec_monitor_over_monitor(venv, filename=None):
@@ -420,8 +495,8 @@ def _sigint_sets_flag(stop):
 
 def train_one(algo: str = "sac", seed: int = 0, env_id: str = DEFAULT_ENV_ID, total_timesteps: int | None = None,
               n_envs: int | None = None, log_dir: str = "logs", env_kwargs: dict | None = None,
-              hyperparams: dict | None = None, device: str = "cpu", eval_freq: int = 20000,
-              eval_episodes: int = 8, checkpoint_freq: int = 50000, vec_env: str = "native", threads: int = 1,
+              hyperparams: dict | None = None, device: str = "cpu", eval_freq: int | None = None,
+              eval_episodes: int = 8, checkpoint_freq: int | None = None, vec_env: str = "native", threads: int = 1,
               progress: bool = True, command: list[str] | None = None) -> Path:
     """One training run, as ``train.py --seed SEED``; returns the run folder.
 
@@ -438,6 +513,10 @@ def train_one(algo: str = "sac", seed: int = 0, env_id: str = DEFAULT_ENV_ID, to
     log_dir = Path(log_dir)
     _check_log_dir(log_dir, algo)
     hp, env_kwargs, n_envs, total = _resolve(algo, env_id, total_timesteps, n_envs, env_kwargs, hyperparams)
+    if eval_freq is None:  # 20 evaluations over the run: 20k steps for the 400k-step 1 ms default
+        eval_freq = max(1, total // 20)
+    if checkpoint_freq is None:
+        checkpoint_freq = max(1, total // 10)
 
     stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
     set_random_seed(seed)
@@ -487,6 +566,7 @@ def train_one(algo: str = "sac", seed: int = 0, env_id: str = DEFAULT_ENV_ID, to
             "command": list(sys.argv if command is None else command),
             "git": git_state(),
         }
+        config["passive_eval_return"] = passive_eval_return(env_id, env_kwargs, eval_env, eval_episodes)
         model = build_model(algo, venv, seed, hp, device=device, tensorboard_log=str(run_dir / "tb"))
         stop = _stop_on_interrupt_callback()
         per_env = lambda steps: max(1, steps // n_envs)  # noqa: E731  callbacks count vec steps
@@ -513,7 +593,15 @@ def train_one(algo: str = "sac", seed: int = 0, env_id: str = DEFAULT_ENV_ID, to
                        "interrupted": status == "interrupted"})
         if error is not None:
             config["error"] = "".join(traceback.format_exception_only(type(error), error)).strip()
+        ev = run_dir / "evaluations.npz"
+        if ev.exists():
+            res = np.load(ev)["results"]
+            config["final_eval_return"] = float(res[-1].mean())
         (run_dir / "config.yml").write_text(yaml.safe_dump(config, sort_keys=False))
+        try:
+            plot_learning_curve(run_dir, config.get("passive_eval_return"))
+        except Exception as err:  # noqa: BLE001  a plot must never lose a run
+            print(f"warning: learning_curve.png not written: {err}", file=sys.stderr)
         print(f"saved {run_dir / 'model.zip'} ({model.num_timesteps} steps, {wall / 60:.1f} min); "
               f"config in {run_dir / 'config.yml'}", flush=True)
 

@@ -132,15 +132,31 @@ def main(argv=None):
     ap.add_argument("--env-kwargs", nargs="*", default=[], metavar="K=V",
                     help="env arguments to tune in, e.g. actuation=dissipative")
     ap.add_argument("--reduced", action="store_true", help="the coarse grid of reduced_space")
+    ap.add_argument("--laws", nargs="*", default=None, metavar="LAW",
+                    help="tune only these laws and merge them into --out, keeping its other laws "
+                         "(which must have been tuned in the same env arguments)")
     args = ap.parse_args(argv)
     from .training import parse_kv
 
     env_kwargs = parse_kv(args.env_kwargs, "--env-kwargs")
+    space = reduced_space(env_kwargs) if args.reduced else search_space(env_kwargs)
+    if args.laws is not None:
+        unknown = sorted(set(args.laws) - set(space))
+        if unknown or not args.laws:
+            raise SystemExit(f"error: --laws {args.laws} must name laws among {sorted(space)}")
+        space = {k: v for k, v in space.items() if k in args.laws}
     t = time.time()
-    res = tune(env_kwargs=env_kwargs, space=reduced_space(env_kwargs) if args.reduced else None)
+    res = tune(env_kwargs=env_kwargs, space=space)
     if args.reduced:
         res["grid"] = "reduced"
     res["wall_time_s"] = round(time.time() - t, 1)
+    if args.laws is not None and Path(args.out).exists():
+        old = json.loads(Path(args.out).read_text())
+        if dict(old.get("env_kwargs") or {}) != dict(env_kwargs):
+            raise SystemExit(f"error: {args.out} was tuned in env_kwargs {old.get('env_kwargs')}, not {env_kwargs}")
+        old["laws"].update(res["laws"])
+        old.setdefault("wall_time_s_per_law_batch", []).append({"laws": args.laws, "wall_time_s": res["wall_time_s"]})
+        res = old
     Path(args.out).write_text(json.dumps(res, indent=1))
     for law, v in res["laws"].items():
         print(f"{law}: {v['best']['params']} -> band peak {v['best']['band_peak_tip_amplitude_m'] * 1e3:.3f} mm")

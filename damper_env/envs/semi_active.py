@@ -652,6 +652,10 @@ class SemiActiveDamperEnv(gym.Env):
     def model(self) -> DamperModel:
         return self.sim.model
 
+    def passive_action(self) -> np.ndarray:
+        """The constant action that holds the damper's own (centrifugal minus gravity) load."""
+        return np.array([self.sim.action_for_total_load(self.sim.f_c)], dtype=np.float32)
+
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         freq, start = _reset_options(self.cfg, options, self.np_random)

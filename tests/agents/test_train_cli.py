@@ -141,7 +141,7 @@ def test_help_shows_every_default_and_the_ray_flags(capsys):
         train.main(["--help"])
     assert exc.value.code == 0
     out = capsys.readouterr().out
-    for needle in ("--seeds", "--ray-address", "--cpus-per-seed", "--env", "(default: 20000)", "(default: logs)",
+    for needle in ("--seeds", "--ray-address", "--cpus-per-seed", "--env", "(default: 8)", "(default: logs)",
                    "(default: damper_env/SemiActiveDamper-v0)"):
         assert needle in out, needle
     for action in train.build_parser()._actions:
