@@ -1,6 +1,7 @@
-"""Train an SB3 agent on a damper_env env (default damper_env/SemiActiveDamper-v0).
+"""Train an SB3 agent on a damper_env env (SAC's default: the per-cycle damper_env/SemiActiveDamperCycle-v0).
 
-    python train.py --algo sac                 # the main job (defaults: about 11 min on 2 CPU cores)
+    python train.py --algo sac                 # the main job: 20k per-cycle decisions, a few minutes on 1 core
+    python train.py --algo sac --env damper_env/SemiActiveDamper-v0   # the 1 ms benchmark (400k steps)
     python train.py --algo ppo --seed 3 --total-timesteps 50000
     python train.py --algo td3 --env-kwargs damper_mass=0.1 --hyperparams learning_rate=3e-4
     python train.py --algo sac --seeds 0-9     # ten seeds as Ray tasks (embedded Ray, or --ray-address)
@@ -8,13 +9,15 @@
 Hyperparameters come from the entry of the env id in ``agents/hyperparams/{algo}.yml``
 (rl-baselines3-zoo format); ``--hyperparams k=v`` overrides them. ``k=v`` values are
 Python literals, ``true``/``false`` are booleans, anything else is a string. Output goes to
-``{log-dir}/{algo}/SemiActiveDamper-v0_seed{seed}_{timestamp}/`` (the env's short name):
+``{log-dir}/{algo}/SemiActiveDamperCycle-v0_seed{seed}_{timestamp}/`` (the env's short name):
 
     model.zip            the final model (also written on Ctrl-C, then exit code 130, and
                          when training crashes, before the error is re-raised)
     vecnormalize.pkl     the VecNormalize statistics, if the hyperparameters normalize
     best_model/          best_model.zip: the best periodic evaluation (8 fixed episodes); evaluate.py
-                         reports both
+                         reports both, and the final model is the headline
+    learning_curve.png   the evaluation return against steps, with the passive damper's on the same
+                         episodes (config.yml: passive_eval_return, final_eval_return)
     config.yml           the exact configuration used (algo, seed, env kwargs, hyperparameters, versions,
                          command line, git commit)
     checkpoints/         periodic checkpoints (CheckpointCallback)
@@ -99,8 +102,9 @@ def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description="Train an SB3 agent on a damper_env env",
                                  formatter_class=_HelpFormatter, epilog=__doc__)
     ap.add_argument("--algo", choices=ALGOS, default="sac", help="the SB3 algorithm")
-    ap.add_argument("--env", choices=env_ids(), default=DEFAULT_ENV_ID,
-                    help="env id to train on; also the key of the hyperparameter YAML entry")
+    ap.add_argument("--env", choices=env_ids(), default=None,
+                    help=f"env id to train on; also the key of the hyperparameter YAML entry (None: {DEFAULT_ENV_ID} "
+                         "for the algorithms whose YAML has it, sac; else the 1 ms damper_env/SemiActiveDamper-v0)")
     seeds = ap.add_mutually_exclusive_group()
     seeds.add_argument("--seed", type=_int_at_least(0, MAX_SEED), default=0,
                        help="seed of the run (in-process, no Ray)")
@@ -138,6 +142,8 @@ def main(argv=None):
 
     ap = build_parser()
     args = ap.parse_args(argv)
+    if args.env is None:
+        args.env = training.default_env_for(args.algo)
     if args.seeds is None and args.ray_address is not None:
         ap.error("--ray-address goes with --seeds (a single --seed runs in-process)")
     try:

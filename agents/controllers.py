@@ -153,7 +153,7 @@ class TwicePerCycleModulation(Controller):
     mean: float
     amplitude: float
     phase: float
-    name: str = "twice_per_cycle_modulation"
+    name: str = "twice_per_cycle"
 
     def __call__(self, obs):
         s1, c1 = obs[:, 5], obs[:, 6]
@@ -217,6 +217,6 @@ CLASSICAL_LAWS = {
     "lyapunov_switching": LyapunovSwitching,
     "homogeneous_friction": HomogeneousFriction,
     "synchronous_modulation": SynchronousModulation,
-    "twice_per_cycle_modulation": TwicePerCycleModulation,
+    "twice_per_cycle": TwicePerCycleModulation,
     "stick_release": StickRelease,
 }

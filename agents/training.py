@@ -35,7 +35,10 @@ import yaml
 
 ALGOS = ("sac", "td3", "ppo")
 #: The env that ``train.py`` trains on without ``--env``: change it here, and only here.
-DEFAULT_ENV_ID = "damper_env/SemiActiveDamper-v0"
+#: the 1 ms benchmark env
+ENV_1MS = "damper_env/SemiActiveDamper-v0"
+#: what ``python train.py --algo sac`` trains: the per-cycle formulation (README, Results)
+DEFAULT_ENV_ID = "damper_env/SemiActiveDamperCycle-v0"
 #: The env id that the native batched SB3 adapter (``SB3VecEnv``) implements.
 NATIVE_VEC_ENV_ID = "damper_env/SemiActiveDamper-v0"
 HYPER_DIR = Path(__file__).resolve().parent / "hyperparams"
@@ -113,6 +116,13 @@ def algo_class(algo: str):
 
 def _is_algo_kwarg(algo: str, name: str) -> bool:
     return name in inspect.signature(algo_class(algo).__init__).parameters
+
+
+def default_env_for(algo: str) -> str:
+    """``DEFAULT_ENV_ID`` when the algorithm's YAML has hyperparameters for it (SAC), else the 1 ms env."""
+    path = HYPER_DIR / f"{algo}.yml"
+    data = yaml.safe_load(path.read_text()) if path.exists() else {}
+    return DEFAULT_ENV_ID if DEFAULT_ENV_ID in (data or {}) else ENV_1MS
 
 
 def load_hyperparams(algo: str, overrides: dict, env_id: str = DEFAULT_ENV_ID) -> dict:

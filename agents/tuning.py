@@ -46,7 +46,7 @@ def search_space(env_kwargs=None) -> dict:
                 np.linspace(0, 2 * np.pi, 12, endpoint=False)
             )
         ],
-        "twice_per_cycle_modulation": [
+        "twice_per_cycle": [
             {"mean": kg(m), "amplitude": kg(a), "phase": float(p)}
             for m, a, p in itertools.product(
                 [0.2, 0.3, 0.4], [0.05, 0.1, 0.2], np.linspace(0, 2 * np.pi, 8, endpoint=False)
@@ -73,7 +73,7 @@ def reduced_space(env_kwargs=None) -> dict:
         "synchronous_modulation": [c for c in full["synchronous_modulation"]
                                    if near(c["mean"], [0.3, 0.4]) and near(c["amplitude"], [0.1, 0.2])
                                    and on_grid(c["phase"])],
-        "twice_per_cycle_modulation": [c for c in full["twice_per_cycle_modulation"]
+        "twice_per_cycle": [c for c in full["twice_per_cycle"]
                                        if near(c["amplitude"], [0.1, 0.2]) and on_grid(c["phase"])],
         "stick_release": [c for c in full["stick_release"] if near(c["low"], [0.0, 0.2])],
     }

@@ -32,7 +32,8 @@ def _train(log_dir, seed=0, *extra):
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory):
-    return _train(tmp_path_factory.mktemp("logs"), 0, "--env-kwargs", "excitation_amplitude=60.0")
+    return _train(tmp_path_factory.mktemp("logs"), 0, "--env", "damper_env/SemiActiveDamper-v0",
+                  "--env-kwargs", "excitation_amplitude=60.0")
 
 
 def _edit_config(run, **changes):
@@ -120,7 +121,8 @@ def test_untrained_policy_is_the_runs_initial_policy(tmp_path):
 def test_vecnormalize_statistics_are_applied(tmp_path):
     from agents.controllers import PolicyController
 
-    run = _train(tmp_path, 1, "--hyperparams", "learning_starts=100", "batch_size=32", "normalize=True")
+    run = _train(tmp_path, 1, "--env", "damper_env/SemiActiveDamper-v0", "--hyperparams", "learning_starts=100",
+                 "batch_size=32", "normalize=True")
     assert (run / "vecnormalize.pkl").exists()
     model, _, _, norm = evaluate.load_model(run)
     assert norm is not None and not norm.training
@@ -181,9 +183,11 @@ def test_summary_band_peaks_recomputed_from_info(tmp_path, run_dir):
     peak = _band_peak_from_info({"excitation_amplitude": 60.0}, st, sync)
     assert peak == pytest.approx(rows["synchronous_modulation"]["band_peak_tip_amplitude_m"], rel=0.02)
     # the agent's row exists, evaluated in its own physics, with its group in "groups"
-    assert "sac_seed0" in rows
-    (g,) = [g for g in data["groups"] if g["name"] == "sac"]
-    assert g["n_seeds"] == 1 and g["per_seed_vs_passive_optimum_pct"] == [rows["sac_seed0"]["vs_passive_optimum_pct"]]
+    # (a 1 ms agent: its group carries the env's suffix, since train.py's default is the per-cycle env)
+    assert "sac_1ms_seed0" in rows
+    (g,) = [g for g in data["groups"] if g["name"] == "sac_1ms"]
+    assert g["n_seeds"] == 1
+    assert g["per_seed_vs_passive_optimum_pct"] == [rows["sac_1ms_seed0"]["vs_passive_optimum_pct"]]
     assert g["worst_vs_passive_optimum_pct"] == g["iqm_vs_passive_optimum_pct"]
 
     assert rows["lyapunov_switching"]["params"]["tuned_in_this_physics"] is False

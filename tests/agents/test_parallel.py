@@ -94,7 +94,8 @@ def test_two_seeds_on_ray_write_run_folders_identical_to_in_process_runs(ray_loc
     assert on_disk["seeds"] == entries
     for e in entries:
         run = Path(e["run_dir"])
-        assert run.parent == tmp_path / "ray" / "sac" and run.name.startswith(f"SemiActiveDamper-v0_seed{e['seed']}_")
+        assert run.parent == tmp_path / "ray" / "sac" and run.name.startswith(
+            f"{training.short_env_name(training.default_env_for('sac'))}_seed{e['seed']}_")
         assert (run / "model.zip").is_file() and (run / "monitor.csv").is_file()
         cfg = yaml.safe_load((run / "config.yml").read_text())
         assert cfg["seed"] == e["seed"] and cfg["timesteps_done"] == 300 and e["wall_time_s"] > 0
@@ -139,7 +140,7 @@ def test_ctrl_c_stops_every_seed_which_saves_its_model_and_exits_130(tmp_path):
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
     assert proc.returncode == 130, out[-3000:]
-    runs = sorted((logs / "sac").glob("SemiActiveDamper-v0_seed*"))
+    runs = sorted((logs / "sac").glob("*_seed*"))
     assert len(runs) == 2
     for run in runs:
         assert (run / "model.zip").is_file(), out[-3000:]

@@ -151,10 +151,13 @@ def test_help_shows_every_default_and_the_ray_flags(capsys):
 def test_env_ids_and_the_default_env():
     import damper_env
 
-    assert training.DEFAULT_ENV_ID == "damper_env/SemiActiveDamper-v0"
+    assert training.DEFAULT_ENV_ID == "damper_env/SemiActiveDamperCycle-v0"
     assert training.DEFAULT_ENV_ID in training.env_ids()
+    # SAC has hyperparameters for the per-cycle env; TD3 and PPO fall back to the 1 ms env
+    assert training.default_env_for("sac") == training.DEFAULT_ENV_ID
+    assert training.default_env_for("td3") == training.default_env_for("ppo") == training.ENV_1MS
     assert training.env_ids() == tuple(getattr(damper_env, "ENV_IDS", (damper_env.ENV_ID,)))
-    assert training.short_env_name(training.DEFAULT_ENV_ID) == "SemiActiveDamper-v0"
+    assert training.short_env_name(training.ENV_1MS) == "SemiActiveDamper-v0"
 
 
 def test_make_envs_uses_make_vec_env_with_a_monitor_for_other_env_ids(tmp_path):
@@ -195,7 +198,7 @@ def test_config_records_command_git_and_versions(tmp_path):
     argv = ["--log-dir", str(tmp_path), *TINY, "--env-kwargs", "warmup=0.05", "privileged=false"]
     run = train.main(argv)
     cfg = yaml.safe_load((run / "config.yml").read_text())
-    assert run.name.startswith("SemiActiveDamper-v0_seed0_")
+    assert run.name.startswith(f"{training.short_env_name(training.DEFAULT_ENV_ID)}_seed0_")
     assert cfg["command"][1:] == argv
     assert cfg["env_kwargs"]["privileged"] is False  # a bool, not the string 'false'
     for name in ("damper_env", "stable_baselines3", "torch", "python", "gymnasium", "numpy", "scipy", "numba"):

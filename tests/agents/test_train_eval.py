@@ -16,6 +16,7 @@ sys.path.insert(0, str(ROOT))
 
 import evaluate  # noqa: E402
 import train  # noqa: E402
+from agents import training  # noqa: E402
 
 FAST = ["--total-timesteps", "300", "--no-progress", "--eval-freq", "200", "--eval-episodes", "1",
         "--checkpoint-freq", "200", "--env-kwargs", "warmup=0.05"]
@@ -39,14 +40,17 @@ def test_each_algorithm_trains_300_steps_and_saves(tmp_path, algo):
     assert cfg["algo"] == algo and cfg["seed"] == 0 and cfg["timesteps_done"] >= 300
     # the YAML's env_kwargs (as in rl-zoo), with --env-kwargs on top
     yml = yaml.safe_load((ROOT / "agents" / "hyperparams" / f"{algo}.yml").read_text())
-    assert cfg["env_kwargs"] == {**yml[train.ENV_ID].get("env_kwargs", {}), "warmup": 0.05}
+    env_id = training.default_env_for(algo)
+    assert cfg["env_id"] == env_id
+    assert cfg["env_kwargs"] == {**yml[env_id].get("env_kwargs", {}), "warmup": 0.05}
     assert any((run / "checkpoints").glob("*.zip"))
     assert any((run / "tb").rglob("events.out.tfevents*"))
     model, found_algo, _, norm = evaluate.load_model(run)
     assert norm is None  # no VecNormalize in this config
     assert found_algo == algo
-    act, _ = model.predict(np.zeros((3, 8), np.float32), deterministic=True)
-    assert act.shape == (3, 1) and np.all(np.abs(act) <= 1.0)
+    n_obs, n_act = model.observation_space.shape[0], model.action_space.shape[0]
+    act, _ = model.predict(np.zeros((3, n_obs), np.float32), deterministic=True)
+    assert act.shape == (3, n_act) and np.all(np.abs(act) <= 1.0)
 
 
 @pytest.mark.smoke
