@@ -158,9 +158,9 @@ def _run(tasks, args) -> dict:
     from agents.parallel import run_tasks
 
     if args.ray_address is None:
-        import ray
+        from agents.parallel import init_local
 
-        ray.init(address="local", num_cpus=args.workers, include_dashboard=False, log_to_driver=False)
+        init_local(args.workers, log_to_driver=False)
     try:
         res = run_tasks(run_design, [kw for _, kw in tasks], address=args.ray_address, labels=[lb for lb, _ in tasks],
                         verbose=False)

@@ -67,6 +67,19 @@ def _log(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
 
+def init_local(num_cpus: int, **kwargs) -> None:
+    """Start an embedded local Ray instance whose workers run at normal priority.
+
+    Ray starts its workers with niceness 15 by default (``RAY_worker_niceness``), so on a
+    machine shared with anything else a training task gets a fraction of a core; this sets
+    it to 0 for the embedded instance (a cluster keeps its own setting).
+    """
+    import ray
+
+    os.environ.setdefault("RAY_worker_niceness", "0")
+    ray.init(address="local", num_cpus=num_cpus, include_dashboard=False, **kwargs)
+
+
 def run_tasks(fn: Callable, kwargs_list: Sequence[dict], *, address: str | None = None, num_cpus: float = 1,
               labels: Sequence[str] | None = None, runtime_env: dict | None = None, grace_s: float = 120.0,
               verbose: bool = True) -> list[TaskResult]:
@@ -100,8 +113,7 @@ def run_tasks(fn: Callable, kwargs_list: Sequence[dict], *, address: str | None 
     own = not ray.is_initialized()
     if own:
         if address is None:
-            ray.init(address="local", num_cpus=os.cpu_count() or 1, include_dashboard=False,
-                     log_to_driver=True, runtime_env=runtime_env)
+            init_local(os.cpu_count() or 1, log_to_driver=True, runtime_env=runtime_env)
         else:
             ray.init(address=address, log_to_driver=True, runtime_env=runtime_env)
     try:

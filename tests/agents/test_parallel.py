@@ -41,13 +41,23 @@ def ray_local():
 
     # the test functions below are not importable on the workers: ship them by value
     cloudpickle.register_pickle_by_value(sys.modules[__name__])
-    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
+    parallel.init_local(2, log_to_driver=False)
     try:
         yield ray
     finally:
         ray.shutdown()
         cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
     assert not ray.is_initialized()
+
+
+def niceness():
+    return os.nice(0)
+
+
+def test_embedded_workers_run_at_normal_priority(ray_local):
+    # Ray's default worker niceness is 15: a training task would get a sliver of a shared core
+    (r,) = parallel.run_tasks(niceness, [{}], verbose=False)
+    assert r.status == "ok" and r.value == os.nice(0)
 
 
 def square_or_fail(x):
