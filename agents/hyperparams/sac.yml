@@ -35,7 +35,7 @@ damper_env/SemiActiveDamper-v0:
 damper_env/SemiActiveDamperCycle-v0:
   env_kwargs:
     resonance_fraction: 0.5
-  n_timesteps: 40000
+  n_timesteps: 20000
   policy: 'MlpPolicy'
   n_envs: 1
   learning_rate: 1.0e-3
