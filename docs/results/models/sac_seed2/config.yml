@@ -1,0 +1,59 @@
+algo: sac
+env_id: damper_env/SemiActiveDamperCycle-v0
+seed: 2
+total_timesteps: 20000
+n_envs: 1
+vec_env: native
+env_kwargs:
+  resonance_fraction: 0.5
+hyperparams:
+  env_kwargs:
+    resonance_fraction: 0.5
+  n_timesteps: 20000
+  policy: MlpPolicy
+  n_envs: 1
+  learning_rate: 0.001
+  buffer_size: 100000
+  batch_size: 256
+  learning_starts: 1000
+  gamma: 0.95
+  tau: 0.005
+  train_freq: 1
+  gradient_steps: 1
+  ent_coef: auto
+  use_sde: false
+  policy_kwargs: dict(net_arch=[64, 64])
+device: cpu
+torch_threads: 1
+versions:
+  damper_env: 0.1.0
+  stable_baselines3: 2.9.2
+  torch: 2.13.0+cpu
+  python: 3.11.7
+  gymnasium: 1.4.0
+  numpy: 2.4.6
+  scipy: 1.17.1
+  numba: 0.68.1
+  ray: 2.58.0
+started: 20261214-185033
+command:
+- train.py
+- --algo
+- sac
+- --env
+- damper_env/SemiActiveDamperCycle-v0
+- --seeds
+- 0-9
+- --log-dir
+- /work/logs_cyc
+- --no-progress
+git:
+  commit: 57f84af61b83082ec65ef21992e9dba10ffbb14c
+  dirty: false
+wall_time_s: 407.7
+timesteps_done: 20000
+interrupted: false
+passive_eval_return: -58.03502655029297
+passive_eval_return_note: computed after the run on the same evaluation episodes (post
+  hoc)
+final_eval_return: -42.51242446899414
