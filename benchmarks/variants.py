@@ -6,7 +6,7 @@ Each GLOB matches run folders written by ``train.py``. Every run's final model a
 best checkpoint are evaluated with the protocol of ``evaluate.py`` (the same 44
 frequencies, 3 s runs, last second measured, each in the env configuration the run was
 trained with), against the passive optimum of the same sweep. Prints one line per
-model and a mean and standard deviation per variant.
+model and, per variant, the IQM with its bootstrap CI and the worst seed.
 """
 
 from __future__ import annotations
@@ -18,32 +18,25 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import evaluate  # noqa: E402
-from agents.controllers import PolicyController  # noqa: E402
-from agents.evaluation import EvalSettings, evaluate_controller, frequency_grid, passive_sweep  # noqa: E402
+from agents.evaluation import EvalSettings, frequency_grid, passive_sweep  # noqa: E402
+from agents.model_eval import check_model_file, evaluate_model, physics_identity, physics_kwargs  # noqa: E402
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("variants", nargs="+", metavar="NAME=GLOB")
-    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_variants.json"))
+    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_variants.json"),
+                    help="where to write the JSON (default: %(default)s)")
     args = ap.parse_args(argv)
 
-    import torch
-
-    torch.set_num_threads(1)
     t0 = time.time()
     freqs, in_band = frequency_grid()
     settings = EvalSettings()
-    _, best = passive_sweep(freqs, in_band, settings)
-    ref = best.band_peak
-    print(f"passive optimum: {best.params['damper_mass_kg']} kg, band peak {ref * 1e3:.3f} mm")
-    out = {"passive_optimum_band_peak_m": ref, "variants": {}}
+    plan = []
     for item in args.variants:
         if "=" not in item:
             raise SystemExit(f"error: variant {item!r} must look like NAME=GLOB")
@@ -51,24 +44,37 @@ def main(argv=None):
         runs = sorted(glob.glob(pattern))
         if not runs:
             raise SystemExit(f"error: variant {name}: no run folder matches {pattern!r}")
+        plan.append((name, pattern, runs))
+    # one physics for all variants and their passive optimum (as evaluate.py requires)
+    kws = {physics_identity(physics_kwargs(check_model_file(Path(r) / "model.zip").get("env_kwargs") or {})):
+           physics_kwargs(check_model_file(Path(r) / "model.zip").get("env_kwargs") or {})
+           for _, _, runs in plan for r in runs}
+    if len(kws) > 1:
+        raise SystemExit(f"error: the variants were trained in different physics: {list(kws.values())}")
+    physics = next(iter(kws.values()))
+    _, best = passive_sweep(freqs, in_band, settings, env_kwargs=physics)
+    ref = best.band_peak
+    print(f"passive optimum: {best.params['damper_mass_kg']} kg, band peak {ref * 1e3:.3f} mm")
+    out = {"passive_optimum_band_peak_m": ref, "env_kwargs": physics, "variants": {}}
+    for name, pattern, runs in plan:
         rows = []
         for run in runs:
             for which in ("model.zip", "best_model/best_model.zip"):
-                model, algo, cfg = evaluate.load_model(Path(run) / which)
-                fr = evaluate_controller(PolicyController(model, name), freqs, in_band, settings,
-                                         cfg.get("env_kwargs") or {})
+                if not (Path(run) / which).exists():
+                    continue
+                fr = evaluate_model(str(Path(run) / which), freqs, in_band, settings, name)
                 pct = 100.0 * (fr.band_peak / ref - 1.0)
-                rows.append({"run": run, "model": which, "seed": cfg.get("seed"),
+                rows.append({"run": run, "model": which, "seed": fr.params.get("seed"),
                              "band_peak_tip_amplitude_m": fr.band_peak, "peak_frequency_hz": fr.peak_frequency,
-                             "vs_passive_optimum_pct": pct, "env_kwargs": cfg.get("env_kwargs")})
-                print(f"{name:12s} seed {cfg.get('seed')} {which:26s} {fr.band_peak * 1e3:.3f} mm at "
+                             "vs_passive_optimum_pct": pct})
+                print(f"{name:12s} seed {fr.params.get('seed')} {which:26s} {fr.band_peak * 1e3:.3f} mm at "
                       f"{fr.peak_frequency:.1f} Hz  {pct:+.1f} %", flush=True)
         summary = {}
         for which in ("model.zip", "best_model/best_model.zip"):
-            p = np.array([r["vs_passive_optimum_pct"] for r in rows if r["model"] == which])
-            summary[which] = {"mean_pct": float(p.mean()), "std_pct": float(p.std(ddof=1)) if p.size > 1 else 0.0,
-                              "per_seed_pct": p.tolist()}
-            print(f"{name:12s} {which:26s} mean {p.mean():+.1f} % +- {summary[which]['std_pct']:.1f}")
+            p = [r["vs_passive_optimum_pct"] for r in rows if r["model"] == which]
+            if p:
+                summary[which] = evaluate.iqm_summary(p) | {"per_seed_pct": p}
+                print(f"{name:12s} {which:26s} IQM {summary[which]['iqm']:+.1f} %, worst {summary[which]['worst']:+.1f} %")
         out["variants"][name] = {"glob": pattern, "models": rows, "summary": summary}
     out["wall_time_s"] = round(time.time() - t0, 1)
     Path(args.out).write_text(json.dumps(out, indent=1))

@@ -25,13 +25,14 @@ damper_env/SemiActiveDamper-v0:
   use_sde: True
   policy_kwargs: "dict(net_arch=[64, 64])"
 
-# Per-cycle formulation (damper_env/SemiActiveDamperCycle-v0, damper_env/envs/per_cycle.py):
-# one decision per excitation cycle sets the load's mean and 1x/2x harmonics; 48 decisions
-# per episode. gamma = 0.95 per cycle is a horizon of about 20 cycles, the order of the 1 s
-# settling time. Seed 0, 20k decisions: band peak -12.0 % against the 0.2 kg passive optimum
-# (untrained policy +8.9 %), 4.8 min of training on the shared 2-core machine (torch 1
-# thread, 70 decisions/s); with gSDE, 16k decisions: -11.2 %, no better, so no gSDE.
-# White noise here perturbs a whole cycle's load schedule, not single 1 ms samples.
+# Per-cycle formulation (damper_env/SemiActiveDamperCycle-v0, damper_env/envs/per_cycle.py),
+# what `python train.py --algo sac` trains: one decision per excitation cycle sets the load's
+# mean and 1x/2x harmonics; 48 decisions per episode. gamma = 0.95 per cycle is a horizon of
+# about 20 cycles, the order of the 1 s settling time (the 1 ms env's 0.99 per ms is 2.3
+# cycles). 10 seeds of this default (README, Results): band peak IQM -22.6 % [-27.3, -13.9]
+# against the passive optimum, worst seed -5.1 %; untrained +4.1 %; 164 s alone on one core.
+# 40k decisions improved seeds 0-3 (only 4 seeds run). gSDE was no better on one seed, so
+# white noise: here it perturbs a whole cycle's load schedule, not single 1 ms samples.
 damper_env/SemiActiveDamperCycle-v0:
   env_kwargs:
     resonance_fraction: 0.5
