@@ -10,6 +10,7 @@ from gymnasium import spaces
 
 from ..physics import core
 from ..physics.params import ScenarioParams, check_real
+from .render import RenderMixin
 from .semi_active import (
     OBS_BOUND,
     PLATFORM_REF,
@@ -106,7 +107,7 @@ def _allowed_values(name: str, value, allowed) -> int:
     return int(value)
 
 
-class SemiActiveDamperCycleEnv(gym.Env):
+class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     """The blade pair of ``SemiActiveDamper-v0`` with one decision per excitation cycle:
     each action sets the mean and the first harmonics of the damper's radial load over the
     next cycle, locked to the engine-order phase.
@@ -468,26 +469,6 @@ class SemiActiveDamperCycleEnv(gym.Env):
         return info
 
     # ----------------------------------------------------------------------- render
-    def render(self):
-        if self.render_mode is None:
-            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
-            return None
-        from .render import draw_frame
-
-        frame = draw_frame(self.sim, 0)
-        if self.render_mode == "rgb_array":
-            return frame
-        if self._renderer is None:
-            from .render import HumanViewer
-
-            self._renderer = HumanViewer()
-        self._renderer.show(frame)
-        return None
-
-    def close(self):
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
 
 
 def _check_action(action, n: int) -> np.ndarray:

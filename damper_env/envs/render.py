@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["draw_frame", "HumanViewer"]
+__all__ = ["draw_frame", "HumanViewer", "RenderMixin"]
 
 WIDTH, HEIGHT, DPI = 480, 360, 80
 #: deflection exaggeration: a 5 mm tip amplitude is drawn as 0.15 m
@@ -86,3 +86,27 @@ class HumanViewer:
 
     def close(self) -> None:
         self._plt.close(self._fig)
+
+
+class RenderMixin:
+    """``render()`` and ``close()`` of an env that holds a ``DamperSim`` in ``self.sim`` (drawn
+    for sub-env 0), a ``render_mode`` and a ``_renderer`` (None until a human window opens)."""
+
+    def render(self):
+        if self.render_mode is None:
+            import gymnasium as gym
+
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
+            return None
+        frame = draw_frame(self.sim, 0)
+        if self.render_mode == "rgb_array":
+            return frame
+        if self._renderer is None:
+            self._renderer = HumanViewer()
+        self._renderer.show(frame)
+        return None
+
+    def close(self):
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None

@@ -13,6 +13,7 @@ from gymnasium import spaces
 from ..physics import core
 from ..physics.model import DamperModel, build_model, pair_frequencies
 from ..physics.params import GRAVITY, ScenarioParams, check_real
+from .render import RenderMixin
 
 __all__ = ["SemiActiveDamperEnv", "EnvConfig", "make_config", "TIP_REF", "PLATFORM_REF"]
 
@@ -469,7 +470,7 @@ def _obs_space(privileged: bool) -> spaces.Box:
     return spaces.Box(low, high, dtype=np.float32)
 
 
-class SemiActiveDamperEnv(gym.Env):
+class SemiActiveDamperEnv(RenderMixin, gym.Env):
     """Two turbine blades with a cottage-roof underplatform friction damper whose radial
     (normal) load is set by a fast actuator.
 
@@ -681,26 +682,6 @@ class SemiActiveDamperEnv(gym.Env):
             self.render()
         return obs, float(reward), False, False, info
 
-    def render(self):
-        if self.render_mode is None:
-            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' or 'human'")
-            return None
-        from .render import draw_frame
-
-        frame = draw_frame(self.sim, 0)
-        if self.render_mode == "rgb_array":
-            return frame
-        if self._renderer is None:
-            from .render import HumanViewer
-
-            self._renderer = HumanViewer()
-        self._renderer.show(frame)
-        return None
-
-    def close(self):
-        if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
 
 
 _ACTION_ALLOWED = ("a finite real number (Python or numpy int/float) or a real int/float array with "
