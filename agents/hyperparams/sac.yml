@@ -1,5 +1,5 @@
-# rl-baselines3-zoo format. Sized for the default budget: 400k steps, about 10-12 minutes of
-# wall time on a 2-core CPU with torch.set_num_threads(1).
+# rl-baselines3-zoo format. The 1 ms env (first section): 400k steps, about 11 min alone with
+# torch.set_num_threads(1) (an earlier session; 84 min here three at a time beside other jobs).
 # gSDE (use_sde) explores with noise that is smooth in time: white action noise on the
 # radial load is itself a broadband force on the platforms (the wedge) and made training
 # unstable. The learning rate decays linearly to 0 (zoo's "lin_" schedule).
