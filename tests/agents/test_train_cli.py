@@ -142,7 +142,7 @@ def test_help_shows_every_default_and_the_ray_flags(capsys):
     assert exc.value.code == 0
     out = capsys.readouterr().out
     for needle in ("--seeds", "--ray-address", "--cpus-per-seed", "--env", "(default: 8)", "(default: logs)",
-                   "(default: damper_env/SemiActiveDamper-v0)"):
+                   "damper_env/SemiActiveDamperCycle-v0"):
         assert needle in out, needle
     for action in train.build_parser()._actions:
         assert action.help, action.option_strings
@@ -174,7 +174,7 @@ def test_make_envs_uses_make_vec_env_with_a_monitor_for_other_env_ids(tmp_path):
     venv.close()
     lines = (tmp_path / "monitor.csv").read_text().splitlines()
     assert len(lines) >= 4  # the header lines, then one row per finished episode
-    native, _ = training.make_envs(1, 0, {"warmup": 0.05}, "native")
+    native, _ = training.make_envs(1, 0, {"warmup": 0.05}, "native", env_id=training.ENV_1MS)
     assert isinstance(native, SB3VecEnv)
 
 
@@ -195,10 +195,11 @@ def test_untrained_model_builder_matches_the_start_of_a_run(tmp_path):
 
 @pytest.mark.smoke
 def test_config_records_command_git_and_versions(tmp_path):
-    argv = ["--log-dir", str(tmp_path), *TINY, "--env-kwargs", "warmup=0.05", "privileged=false"]
+    argv = ["--log-dir", str(tmp_path), "--env", training.ENV_1MS, *TINY, "--env-kwargs", "warmup=0.05",
+            "privileged=false"]
     run = train.main(argv)
     cfg = yaml.safe_load((run / "config.yml").read_text())
-    assert run.name.startswith(f"{training.short_env_name(training.DEFAULT_ENV_ID)}_seed0_")
+    assert run.name.startswith("SemiActiveDamper-v0_seed0_")
     assert cfg["command"][1:] == argv
     assert cfg["env_kwargs"]["privileged"] is False  # a bool, not the string 'false'
     for name in ("damper_env", "stable_baselines3", "torch", "python", "gymnasium", "numpy", "scipy", "numba"):
