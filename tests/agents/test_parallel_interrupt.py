@@ -23,13 +23,19 @@ TINY = ["--total-timesteps", "300", "--no-progress", "--eval-freq", "10000000", 
         "--n-envs", "1", "--env-kwargs", "warmup=0.05", "--hyperparams", "learning_starts=50", "batch_size=32"]
 
 
+def _default_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_ctrl_c_stops_every_seed_which_saves_its_model_and_exits_130(tmp_path):
     # a real driver process with its own embedded Ray; SIGINT to its process group, as Ctrl-C in a terminal
     logs = tmp_path / "logs"
     cmd = [sys.executable, str(ROOT / "train.py"), "--seeds", "0-1", "--log-dir", str(logs), *TINY]
     cmd[cmd.index("300")] = "10000000"  # would run for hours
+    # SIGINT back to its default in the child: a test run started in the background of a
+    # non-interactive shell (nohup ... &) inherits SIGINT ignored, and Ctrl-C would never arrive
     proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=_default_sigint)
     try:
         deadline = time.time() + 180
         while len(glob.glob(str(logs / "sac" / "*" / "config.yml"))) < 2:
