@@ -131,13 +131,19 @@ class SynchronousModulation(Controller):
     name: str = "synchronous_modulation"
 
     def __call__(self, obs):
+        cos_k, sin_k = self._harmonic(obs)
         c, s = math.cos(self.phase), math.sin(self.phase)
-        load = self.mean + self.amplitude * (obs[:, 6] * c - obs[:, 5] * s)
+        load = self.mean + self.amplitude * (cos_k * c - sin_k * s)
         return np.clip(load_to_action(load, self.max_load), -1.0, 1.0)
+
+    @staticmethod
+    def _harmonic(obs):
+        """(cos theta, sin theta) of the engine-order phase, from obs 6 and 5."""
+        return obs[:, 6], obs[:, 5]
 
 
 @dataclasses.dataclass
-class TwicePerCycleModulation(Controller):
+class TwicePerCycleModulation(SynchronousModulation):
     """Normal load modulated at twice the excitation frequency, locked to the engine-order phase.
 
     N(t) = N0 + A cos(2 theta(t) + phi): two load peaks per cycle, the smooth counterpart of
@@ -150,18 +156,13 @@ class TwicePerCycleModulation(Controller):
     Parameters: mean ``mean`` N0 (N), amplitude ``amplitude`` A (N), phase ``phase`` (rad).
     """
 
-    mean: float
-    amplitude: float
-    phase: float
     name: str = "twice_per_cycle"
 
-    def __call__(self, obs):
+    @staticmethod
+    def _harmonic(obs):
+        """(cos 2 theta, sin 2 theta) from the phase's sin/cos (obs 5, 6)."""
         s1, c1 = obs[:, 5], obs[:, 6]
-        c2 = c1 * c1 - s1 * s1  # cos 2 theta
-        s2 = 2.0 * s1 * c1  # sin 2 theta
-        c, s = math.cos(self.phase), math.sin(self.phase)
-        load = self.mean + self.amplitude * (c2 * c - s2 * s)
-        return np.clip(load_to_action(load, self.max_load), -1.0, 1.0)
+        return c1 * c1 - s1 * s1, 2.0 * s1 * c1
 
 
 @dataclasses.dataclass
