@@ -413,8 +413,13 @@ def initial_state(model: DamperModel, actuator_load=0.0, n_env: int = 1) -> np.n
 
 
 def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int, history: bool = False,
-            tip_mean=None, mean_rate: float = 0.0, dissipative: bool = False):
+            tip_mean=None, mean_rate: float = 0.0, dissipative: bool = False, tip_ref=None):
     """Advance states in place by ``n_sub`` substeps of ``model.substep`` s.
+
+    ``tip_ref`` (the earlier API: (tip0_L, tip0_R, dtip_L/dP, dtip_R/dP)) is still accepted
+    with zero slopes, as a fixed reference (the same as ``tip_mean`` filled with tip0); a
+    reference that moves with the actuator load is refused, since it hides the blades'
+    load-driven motion.
 
     Args:
         states: (n_env, layout.size) float64, modified in place.
@@ -463,6 +468,13 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
     exc = np.ascontiguousarray(excitation, dtype=float)
     msq = np.empty((n_env, 4))
     hist = np.empty((n_env, n_sub, len(HIST_FIELDS))) if history else np.empty((n_env, 0, 0))
+    if tip_ref is not None:
+        ref = np.asarray(tip_ref, float)
+        if ref.shape != (4,) or np.any(ref[2:] != 0.0) or tip_mean is not None:
+            raise ValueError(f"tip_ref={np.asarray(tip_ref).tolist()!r}: only a fixed reference (tip0_L, tip0_R, 0, 0) is "
+                             "accepted, and not together with tip_mean; a reference that moves with the load hides "
+                             "the load-driven motion (use tip_mean)")
+        tip_mean = np.tile(ref[:2], (n_env, 1))
     tm, alpha = _check_tip_mean(tip_mean, mean_rate, n_env)
     sc = model.scenario
     _advance(

@@ -162,3 +162,22 @@ def test_pair_frequencies():
     assert np.all(pf.stuck > pf.free)
     with pytest.raises(ValueError, match="n_modes"):
         pair_frequencies(sc, 0)
+
+
+def test_tip_ref_keyword_is_a_fixed_reference_only():
+    """The earlier ``tip_ref`` keyword: a fixed reference gives the same tips as ``tip_mean``
+    (checked against the absolute tips minus the reference); a load-following one is refused."""
+    sc = _scenario(0.2)
+    model = build_model(sc)
+    ref = (1e-3, -2e-3, 0.0, 0.0)
+    a = initial_state(model)
+    b = a.copy()
+    c = a.copy()
+    _, ha = advance(model, a, 0.0, _exc(sc), 40, history=True, tip_ref=ref)
+    _, hb = advance(model, b, 0.0, _exc(sc), 40, history=True)
+    _, hc = advance(model, c, 0.0, _exc(sc), 40, history=True, tip_mean=np.array([[1e-3, -2e-3]]))
+    np.testing.assert_allclose(ha[0, :, 0], hb[0, :, 0] - 1e-3, atol=1e-15)
+    np.testing.assert_allclose(ha[0, :, 1], hb[0, :, 1] + 2e-3, atol=1e-15)
+    np.testing.assert_array_equal(ha, hc)
+    with pytest.raises(ValueError, match="moves with the load"):
+        advance(model, a, 0.0, _exc(sc), 1, tip_ref=(0.0, 0.0, 1e-7, 1e-7))
