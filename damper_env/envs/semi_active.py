@@ -25,6 +25,14 @@ PLATFORM_REF = 1.0e-4
 OMEGA_REF = 2.0 * math.pi * 25.0
 #: default substep of the physics core, s
 SUBSTEP = 5.0e-4
+#: substep of the core in ``actuation="dissipative"``, s. The clipped load runs through the
+#: 0.3 ms actuator lag piece by piece, so its dynamics depend on the substep until a piece is
+#: well below the lag, and converge there (``benchmarks/dissipative_convergence.py``, tuned
+#: synchronous law at 23.5 Hz, 1 ms control: tip 3.591 mm at a 0.5 ms substep, 3.512 /
+#: 3.520 / 3.516 / 3.515 mm at 0.25 / 0.125 / 0.0625 / 0.03125 ms; friction 175 mJ per cycle
+#: at 0.5 ms, 285-289 mJ below). This mode runs at 0.125 ms, about 4x slower than the force
+#: actuator's 0.5 ms (which is converged there: 2.396-2.397 mm over the same substeps).
+DISSIPATIVE_SUBSTEP = 1.25e-4
 #: time constant of the running mean of each tip that the reward's vibration measure is
 #: taken about, s (see ``SemiActiveDamperEnv``, Rewards)
 TIP_MEAN_TIME = 0.2
@@ -48,6 +56,7 @@ class EnvConfig:
     resonance_fraction: float = 0.0
     resonance_window: tuple[float, float] | None = None
     feedforward: tuple[float, float, float] | None = None  # (mean N, amplitude N, phase rad)
+    substep: float = SUBSTEP  # s, the core's step: control_period / substeps
 
     @property
     def frequency_band(self) -> tuple[float, float]:
@@ -214,7 +223,10 @@ def make_config(
             f"(or shorter than it, down to {MIN_CONTROL_PERIOD} s)"
         )
     warm = check_real("warmup", warmup, 0.0, 60.0, low_open=False)
-    n_warm = warm / min(SUBSTEP, dt)
+    sub_len = DISSIPATIVE_SUBSTEP if actuation == "dissipative" else SUBSTEP
+    if dt > sub_len:
+        n_sub = int(round(dt / sub_len))
+    n_warm = warm / min(sub_len, dt)
     if n_warm > MAX_WARMUP_SUBSTEPS:  # cannot happen within the bounds above; a guard against a hang
         raise ValueError(
             f"warmup={warmup!r} s at control_period={control_period!r} s needs {n_warm:.3g} substeps; "
@@ -237,6 +249,7 @@ def make_config(
         resonance_fraction=rf,
         resonance_window=window,
         feedforward=ff,
+        substep=dt / n_sub,
     )
 
 
@@ -285,8 +298,7 @@ class DamperSim:
     def __init__(self, cfg: EnvConfig, n_env: int):
         self.cfg = cfg
         self.n_env = n_env
-        sub = min(SUBSTEP, cfg.control_period)
-        self.model: DamperModel = build_model(cfg.scenario, sub)
+        self.model: DamperModel = build_model(cfg.scenario, cfg.substep)
         sc = cfg.scenario
         self.f_c = float(self.model.const_force[self.model.radial_dof])  # N, outward
         self.max_load = sc.actuator.max_load
@@ -514,7 +526,8 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
     device cannot raise the load faster than the wedge's own inward motion allows (the
     contacts are stiff, so any load rise pushes the wedge outward and is clipped), it has
     to drop the load at every reversal of v_r, and here its holding force is emulated by
-    the lagged load, piece by piece, so its dynamics depend on the substep (see ``advance``);
+    the lagged load, piece by piece, which converges only for pieces well below the lag, so this mode
+    runs the core at ``DISSIPATIVE_SUBSTEP`` = 0.125 ms (4x finer and slower; see ``advance``);
     ``feedforward`` needs ``"semi-active"``.
 
     With ``feedforward={"mean": N0, "amplitude": A, "phase": phi}`` (N, N, rad) the action

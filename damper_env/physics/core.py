@@ -448,10 +448,12 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
             is <= 0 and the ledger's ``w_act`` never increases; the positive power left
             is inside pieces whose net is negative. The load follows the command through
             the actuator's lag, so the scheme emulates a brake's holding force only as
-            fast as the lag allows: its dynamics depend on the substep (measured: at
-            0.5 ms the load holds up to about 3 kN over the inward half-cycles of the
-            tuned synchronous law; at 0.25 ms and finer, where a piece is shorter than the
-            lag, it is mostly released; see ``tests/physics/test_dissipative.py``).
+            fast as the lag allows: its dynamics depend on the substep until a piece
+            is well below the lag (at 0.5 ms the load holds up to about 3 kN over the
+            inward half-cycles of the tuned synchronous law; at 0.25 ms and finer it is
+            mostly released, and the response converges: tip within 0.3 %, friction within
+            1.5 %, ``benchmarks/dissipative_convergence.py``). The env therefore runs this
+            mode at a 0.125 ms substep (``semi_active.DISSIPATIVE_SUBSTEP``).
 
     Returns:
         (tip_measures (n_env, 4), history or None): the mean over the substeps of

@@ -148,3 +148,55 @@ def test_env_dissipative_mode_and_checker():
     assert info["actuator_work"] <= 0.0
     with pytest.raises(ValueError, match="dissipative"):
         SemiActiveDamperEnv(actuation="clipped")
+
+
+def _sync_tip_and_friction(substep: float, seconds: float = 1.5, window: float = 0.5):
+    """Tip amplitude (m) and friction per cycle (J) of the tuned synchronous law at F_RES in
+    the dissipative mode, the core's substep forced to ``substep`` s (1 ms control)."""
+    import damper_env.envs.semi_active as sa
+
+    saved = sa.DISSIPATIVE_SUBSTEP
+    sa.DISSIPATIVE_SUBSTEP = substep
+    try:
+        env = sa.SemiActiveDamperEnv(actuation="dissipative", excitation_frequency=F_RES)
+    finally:
+        sa.DISSIPATIVE_SUBSTEP = saved
+    assert env.sim.model.substep == pytest.approx(substep, rel=1e-12)
+    obs, _ = env.reset(seed=3)
+    ctrl = SynchronousModulation(**load_tuned()["synchronous_modulation"])
+    ctrl.bind(env.sim)
+    ctrl.reset(1)
+    n, n_win = int(round(seconds / 1e-3)), int(round(window / 1e-3))
+    tips = []
+    for k in range(n):
+        if k == n - n_win:
+            f0 = energy_ledger(env.sim.model, env.sim.states)["friction"].sum()
+        obs, _, _, _, info = env.step(np.array([ctrl(obs[None])[0]], np.float32))
+        if k >= n - n_win:
+            tips.append(info["tip_displacement"])
+    f1 = energy_ledger(env.sim.model, env.sim.states)["friction"].sum()
+    return float((0.5 * np.ptp(np.array(tips), axis=0)).max()), float(f1 - f0) / (window * F_RES)
+
+
+def test_env_runs_the_dissipative_mode_at_its_converged_substep():
+    from damper_env.envs.semi_active import DISSIPATIVE_SUBSTEP, SUBSTEP
+
+    assert SemiActiveDamperEnv(actuation="dissipative").sim.model.substep == pytest.approx(DISSIPATIVE_SUBSTEP)
+    assert SemiActiveDamperEnv(actuation="semi-active").sim.model.substep == pytest.approx(SUBSTEP)
+    assert DISSIPATIVE_SUBSTEP <= 0.5 * 3e-4  # well below the actuator's 0.3 ms lag
+
+
+def test_dissipative_mode_converges_with_the_substep():
+    """Self-convergence against a 2x finer substep: the env's 0.125 ms against 0.0625 ms,
+    tip amplitude within 0.5 % and friction per cycle within 3 % (measured over 3 s by
+    ``benchmarks/dissipative_convergence.py``: 0.1 % and 0.6 %). The 0.5 ms substep, a
+    piece longer than the lag, is not converged: it must differ from the fine one by more
+    than the tolerances (measured: tip +2 %, friction -39 %), or this test checks nothing."""
+    from damper_env.envs.semi_active import DISSIPATIVE_SUBSTEP
+
+    tip, fric = _sync_tip_and_friction(DISSIPATIVE_SUBSTEP)
+    tip_f, fric_f = _sync_tip_and_friction(DISSIPATIVE_SUBSTEP / 2)
+    tip_c, fric_c = _sync_tip_and_friction(5e-4)
+    assert tip == pytest.approx(tip_f, rel=5e-3)
+    assert fric == pytest.approx(fric_f, rel=3e-2)
+    assert abs(fric_c / fric_f - 1.0) > 3e-2
