@@ -46,6 +46,10 @@ FEATURE_BOUND = 4.0 * OBS_BOUND
 #: features of one cycle: 1x and 2x cos/sin of both tips, 1x cos/sin of the platform gap
 _N_TIP_FEATURES = 8
 _N_REL_FEATURES = 2
+#: reference root bending stress of the reward's stress term, Pa: about the root stress that
+#: goes with a TIP_REF (2 mm) tip amplitude in the first bending pair (the passive optimum's
+#: band peak: 3.57 mm and 32.5 MPa, i.e. 18 MPa per 2 mm)
+STRESS_REF = 20.0e6
 
 
 # ------------------------------------------------------------------ root bending stress
@@ -182,8 +186,13 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     resonance); higher harmonics count with their mean square. Against the frequency-domain solution
     of the stuck, load-modulated pair (``tests/envs/test_per_cycle.py``) the steady reward
     is within 1e-5 and the 1x features within 3e-5 of the amplitude.
-    ``effort = -effort_weight * sum_i (a_i - a_prev_i)^2`` (default weight 0). Both terms
-    are in ``info`` (``reward_vibration``, ``reward_effort``).
+    ``effort = -effort_weight * sum_i (a_i - a_prev_i)^2`` (default weight 0). With
+    ``stress_weight`` w_s > 0 a third term counts the root bending stress the same way,
+    ``stress = -w_s (mss_L + mss_R) / STRESS_REF^2``, mss the mean square of each blade's
+    root stress (``root_stress``) about its cycle mean and ``STRESS_REF`` = 20 MPa (about
+    the root stress of a 2 mm tip amplitude in the first bending pair), so w_s = 1 weighs
+    the root as much as the tips. The terms are in ``info`` (``reward_vibration``,
+    ``reward_effort``, ``reward_stress``).
 
     ## Starting State
     As the 1 ms env: the damper seated and the pair run for ``warmup`` s (2 s) under the
@@ -211,22 +220,25 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     ``tip_dynamic``, ``normal_force``, ``friction_force`` (N, faces L/R), ``radial_load``
     (total, N), ``actuator_command`` (N), ``excitation_frequency`` (Hz), ``actuator_work``
     (J since reset), ``energy`` {``input``, ``friction`` (L/R), ``material``, ``stored``}
-    (J since reset), ``reward_vibration``, ``reward_effort``. Over the step, one row per
+    (J since reset), ``reward_vibration``, ``reward_effort``, ``reward_stress``. Over the step, one row per
     1 ms sample (the ends of the n control periods of the step): ``tip_history`` (n, 2) m
     (absolute; its last row is ``tip_displacement``), ``time_history`` (n,) s,
     ``root_stress_history`` (n, 2) Pa (``root_stress``), ``radial_load_history`` (n,) N
     (achieved total), ``load_command_history`` (n,) N (commanded total),
     ``friction_force_history`` (n, 2) N. Also ``cycle_steps`` (n), ``cycle`` (index of
-    the decision since reset, the reset's cycle being 0) and ``mean_square_tip`` (ms_L,
-    ms_R, m^2).
+    the decision since reset, the reset's cycle being 0), ``mean_square_tip`` (ms_L,
+    ms_R, m^2) and ``mean_square_root_stress`` (mss_L, mss_R, Pa^2).
 
     ## Arguments
     ``gymnasium.make("damper_env/SemiActiveDamperCycle-v0", **kwargs)`` with the 1 ms
     env's ``damper_mass`` (kg, default 0.2), ``excitation_frequency`` (Hz or None; at least
     1 Hz here: a decision spans at most 1000 control periods), ``excitation_amplitude``
-    (N/m), ``actuation`` (``"semi-active"`` or ``"passive"``), ``n_elements``, ``start``,
+    (N/m), ``actuation`` (``"semi-active"``, ``"dissipative"``: the load schedule is played
+    through the strictly dissipative actuator, at the 1 ms env's 0.125 ms substep, or
+    ``"passive"``), ``n_elements``, ``start``,
     ``warmup`` (s), ``resonance_fraction``, ``physics`` (dict of overrides), and its own
-    ``harmonics`` (1, 2 or 3; default 2) and ``effort_weight`` (>= 0, default 0),
+    ``harmonics`` (1, 2 or 3; default 2), ``effort_weight`` (>= 0, default 0) and
+    ``stress_weight`` (>= 0, default 0),
     ``render_mode`` (``"rgb_array"``, ``"human"`` or None: one frame per decision, the
     state at its end). The control period is fixed at 1 ms. Bad values raise
     ``ValueError`` naming the argument, the value and what is allowed; unknown arguments
@@ -251,12 +263,14 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         physics: dict | None = None,
         harmonics: int = 2,
         effort_weight: float = 0.0,
+        stress_weight: float = 0.0,
         render_mode: str | None = None,
     ):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode={render_mode!r} must be one of {self.metadata['render_modes']} or None")
         self.harmonics = _allowed_values("harmonics", harmonics, HARMONICS_ALLOWED)
         self.effort_weight = check_real("effort_weight", effort_weight, 0.0, None, low_open=False)
+        self.stress_weight = check_real("stress_weight", stress_weight, 0.0, None, low_open=False)
         self.cfg: EnvConfig = make_config(
             damper_mass=damper_mass, excitation_frequency=excitation_frequency,
             excitation_amplitude=excitation_amplitude, actuation=actuation, n_elements=n_elements,
@@ -290,6 +304,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         self._k = 0  # 1 ms steps since reset
         self._carry = None
         self._obs = np.zeros(n_obs, dtype=np.float32)
+        self._mss = np.zeros(2)
 
     @property
     def model(self):
@@ -333,10 +348,10 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         self._k = 0
         self._prev = self.passive_action()
         m = sim.meas[0]
-        self._carry = self._sample_row(m)[None, :]
+        self._carry = self._sample_row(m, self._stress_now())[None, :]
         # one cycle under the passive load: the first observation's features
         self._run_cycle(self._prev, record=False)
-        info = self._info(0.0, 0.0)
+        info = self._info(0.0, 0.0, 0.0)
         if self.render_mode == "human":
             self.render()
         return self._obs.copy(), info
@@ -347,18 +362,24 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         ms = self._run_cycle(a, record=True)
         vib = -(ms[0] + ms[1]) / TIP_REF**2
         eff = -self.effort_weight * float(np.sum((a - self._prev) ** 2)) if self.effort_weight else 0.0
+        strs = -self.stress_weight * float(self._mss.sum()) / STRESS_REF**2 if self.stress_weight else 0.0
         self._prev = a
         self._fill_prev()
-        info = self._info(vib, eff)
+        info = self._info(vib, eff, strs)
         if self.render_mode == "human":
             self.render()
-        return self._obs.copy(), float(vib + eff), False, False, info
+        return self._obs.copy(), float(vib + eff + strs), False, False, info
 
     # ----------------------------------------------------------------- inner loop
-    # sample row: time, tip L, tip R, rel (scaled), sin, cos, load obs (scaled)
+    # sample row: time, tip L, tip R, rel (scaled), sin, cos, root stress L, R (Pa)
     @staticmethod
-    def _sample_row(m) -> np.ndarray:
-        return np.array([m[18], m[19], m[20], m[0] / PLATFORM_REF, m[5], m[6]])
+    def _sample_row(m, stress) -> np.ndarray:
+        return np.array([m[18], m[19], m[20], m[0] / PLATFORM_REF, m[5], m[6], stress[0], stress[1]])
+
+    def _stress_now(self) -> np.ndarray:
+        st = self.sim.states[0]
+        c, ne = self._coef, self._ne
+        return np.array([st[0] * c[0] + st[1] * c[1], st[2 * ne] * c[0] + st[2 * ne + 1] * c[1]])
 
     def _cycle_steps(self) -> int:
         j = self._cycle
@@ -373,7 +394,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         p0 = 0.5 * (a[0] + 1.0) * max_load
         cs = 0.5 * max_load * a[1::2]
         ss = 0.5 * max_load * a[2::2]
-        rows = np.empty((n, 6))
+        rows = np.empty((n, 8))
         loads = np.empty(n)
         obs4 = np.empty(n)
         cmds = np.empty(n)
@@ -406,6 +427,8 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
             obs4[i] = sim.obs[0, 4]
             fric[i] = m[9:11]
             states[i] = sim.states[0, cols]
+        rows[:, 6] = states[:, 0] * self._coef[0] + states[:, 1] * self._coef[1]
+        rows[:, 7] = states[:, 2] * self._coef[0] + states[:, 3] * self._coef[1]
         self._k += n
         # divergence guard: keeps the features within their declared bounds
         if not (np.abs(rows[:, 1:3]).max() / TIP_REF <= OBS_BOUND and np.abs(rows[:, 3]).max() <= OBS_BOUND):
@@ -424,6 +447,8 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         mean = w @ x / span
         dx = x - mean
         ms = w @ (dx[:, :2] ** 2) / span
+        sg = allr[:, 6:8]
+        self._mss = w @ ((sg - w @ sg / span) ** 2) / span
         s1, c1 = allr[:, 4], allr[:, 5]
         c2, s2 = c1 * c1 - s1 * s1, 2.0 * s1 * c1
         wd = (2.0 / span) * w[:, None] * dx
@@ -445,9 +470,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         self._hist = {
             "time_history": rows[:, 0].copy(),
             "tip_history": rows[:, 1:3].copy(),
-            "root_stress_history": np.stack([states[:, 0] * self._coef[0] + states[:, 1] * self._coef[1],
-                                             states[:, 2] * self._coef[0] + states[:, 3] * self._coef[1]],
-                                            axis=1),
+            "root_stress_history": rows[:, 6:8].copy(),
             "radial_load_history": loads,
             "load_command_history": cmds if sim.semi_active else np.full(n, sim.f_c),
             "friction_force_history": fric,
@@ -459,10 +482,12 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         il = self._i_load
         self._obs[il + 1 : il + 1 + self._prev.size] = self._prev
 
-    def _info(self, vib: float, eff: float) -> dict:
-        info = self.sim.info(0, {"reward_vibration": float(vib), "reward_effort": float(eff)})
+    def _info(self, vib: float, eff: float, strs: float) -> dict:
+        info = self.sim.info(0, {"reward_vibration": float(vib), "reward_effort": float(eff),
+                                 "reward_stress": float(strs)})
         del info["tip_amplitude_sq"]
         info["mean_square_tip"] = np.asarray(self._ms, float).copy()
+        info["mean_square_root_stress"] = np.asarray(self._mss, float).copy()
         info["cycle_steps"] = int(self._hist["time_history"].size)
         info["cycle"] = int(self._cycle - 1)
         info.update(self._hist)

@@ -309,3 +309,56 @@ def test_render_rgb_array():
     env.step(env.unwrapped.passive_action())
     frame = env.render()
     assert frame.dtype == np.uint8 and frame.ndim == 3
+
+
+# ------------------------------------------------------------- root-stress term
+def test_stress_term_against_the_frequency_domain_solution():
+    """``stress_weight``: the stuck, load-modulated pair of the oracle above; the stress term
+    must be -w (|S_L|^2 + |S_R|^2) / (2 STRESS_REF^2) with S the root stress phasors
+    ``root_stress_coefficients . (W1, PSI1)`` of the frequency-domain solution; the
+    vibration term is unchanged by the weight."""
+    from damper_env.envs.per_cycle import STRESS_REF, root_stress_coefficients
+
+    f, w_s = 23.8, 0.7
+    env = SemiActiveDamperCycleEnv(excitation_amplitude=0.0, excitation_frequency=f, stress_weight=w_s)
+    ref = SemiActiveDamperCycleEnv(excitation_amplitude=0.0, excitation_frequency=f)
+    env.reset(seed=0)
+    ref.reset(seed=0)
+    a = env.action_for_schedule(MEAN, [AMP * math.cos(PHI)], [-AMP * math.sin(PHI)])
+    terms = []
+    n = int(4.5 * f)
+    for k in range(n):
+        _, r, *_, info = env.step(a)
+        _, r0, *_, info0 = ref.step(a)
+        assert info["reward_vibration"] == info0["reward_vibration"]
+        assert r == pytest.approx(info["reward_vibration"] + info["reward_stress"], rel=1e-12)
+        if k >= n - 10:
+            terms.append(info["reward_stress"])
+    m = env.unwrapped.model if hasattr(env, "unwrapped") else env.model
+    G, kc, cc = m.gap_matrix, m.contact_stiffness, m.contact_damping
+    Ks = m.stiffness + G.T @ (kc[:, None] * G)
+    Cs = m.damping + G.T @ (cc[:, None] * G)
+    e = np.zeros(m.n_dof)
+    e[m.radial_dof] = 1.0
+    w = 2 * math.pi * f
+    h = 0.5 * w * CONTROL_PERIOD
+    hold = math.sin(h) / h * np.exp(-1j * h)
+    X = np.linalg.solve(Ks - w * w * m.mass + 1j * w * Cs, e) * AMP * np.exp(1j * PHI) * hold / (
+        1 + 1j * w * m.scenario.actuator.time_constant)
+    c = root_stress_coefficients(m.scenario)
+    ne = m.scenario.n_elements
+    S = np.array([c @ X[0:2], c @ X[2 * ne:2 * ne + 2]])
+    exact = -w_s * (np.abs(S) ** 2).sum() / (2 * STRESS_REF**2)
+    assert exact < -1e-5  # (a 2 kN modulation: small, but far from the float noise)
+    assert np.mean(terms) == pytest.approx(exact, rel=5e-3)
+
+
+def test_stress_weight_zero_is_the_default_reward_and_bad_weight_raises():
+    with pytest.raises(ValueError, match="stress_weight"):
+        SemiActiveDamperCycleEnv(stress_weight=-0.1)
+    env = make()
+    env.reset(seed=0)
+    _, r, *_, info = env.step(env.unwrapped.passive_action())
+    assert info["reward_stress"] == 0.0
+    assert r == info["reward_vibration"] + info["reward_effort"]
+    assert info["mean_square_root_stress"].shape == (2,) and np.all(info["mean_square_root_stress"] > 0)
