@@ -82,7 +82,13 @@ def iqm_summary(values, seed: int = 0) -> dict:
     return out
 
 
-def _row(fr, ref_peak, ref_ms=None, **extra):
+def _power_at_peak(fr) -> float:
+    """Mean power of the actuator's load on the system at the band peak's frequency, W
+    (work per cycle times frequency; negative: the device absorbs energy)."""
+    return float(fr.actuator_work_per_cycle[fr.peak_index] * fr.peak_frequency)
+
+
+def _row(fr, ref_peak, ref_ms=None, dissipative=False, **extra):
     ms = float(np.mean(fr.tip_amplitude[fr.in_band] ** 2))
     return {
         "name": fr.name,
@@ -94,12 +100,14 @@ def _row(fr, ref_peak, ref_ms=None, **extra):
         "band_mean_square_vs_passive_optimum_pct": None if ref_ms is None else 100.0 * (ms / ref_ms - 1.0),
         "actuator_work_per_cycle_at_peak_j": float(fr.actuator_work_per_cycle[fr.peak_index]),
         "friction_energy_per_cycle_at_peak_j": float(fr.friction_energy_per_cycle[fr.peak_index].sum()),
+        "actuator_power_at_peak_w": _power_at_peak(fr),
+        "dissipative": bool(dissipative),
         **extra,
         "params": fr.params,
     }
 
 
-def _group_row(name, frs, ref, ref_ms, stress_ref):
+def _group_row(name, frs, ref, ref_ms, stress_ref, dissipative=False):
     peaks = np.array([fr.band_peak for fr in frs])
     pct = 100.0 * (peaks / ref - 1.0)
     ms_pct = np.array([100.0 * (np.mean(fr.tip_amplitude[fr.in_band] ** 2) / ref_ms - 1.0) for fr in frs])
@@ -123,11 +131,30 @@ def _group_row(name, frs, ref, ref_ms, stress_ref):
         "band_mean_square_vs_passive_optimum_pct": float(ms_pct.mean()),
         "band_mean_square_vs_passive_optimum_pct_std": float(ms_pct.std(ddof=1)) if len(frs) > 1 else 0.0,
         "band_peak_root_stress_pa": float(np.mean([fr.band_peak_stress for fr in frs])),
+        "actuator_work_per_cycle_at_peak_j": float(np.mean([fr.actuator_work_per_cycle[fr.peak_index] for fr in frs])),
+        "actuator_power_at_peak_w": float(np.mean([_power_at_peak(fr) for fr in frs])),
+        "dissipative": bool(dissipative),
         "params": {"models": [fr.params.get("model") for fr in frs], "seeds": [fr.params.get("seed") for fr in frs]},
     }
 
 
 ENV_1MS = "damper_env/SemiActiveDamper-v0"
+
+
+def _mode_label(physics: dict) -> str:
+    return f"actuation={physics.get('actuation', 'semi-active')}"
+
+
+def _read_other_summary(path) -> tuple:
+    """(label, rows) of another evaluation's summary.json, for the Pareto plot."""
+    p = Path(path)
+    try:
+        data = json.loads(p.read_text())
+        rows = data["controllers"]
+        physics = data.get("env_kwargs") or {}
+    except (OSError, ValueError, KeyError, TypeError) as err:
+        raise EvalError(f"--pareto-with {path}: not a readable evaluate.py summary.json ({err})") from None
+    return _mode_label(physics), rows
 
 
 def _default_env_id() -> str:
@@ -200,6 +227,9 @@ def main(argv=None):
                     help="steady window at the end of each run, s (default: 1, or 0.25 with --quick)")
     ap.add_argument("--no-untrained", action="store_true", help="skip the untrained_sac rows")
     ap.add_argument("--no-plots", action="store_true", help="write tables only")
+    ap.add_argument("--pareto-with", nargs="*", default=[], metavar="SUMMARY",
+                    help="summary.json files of other evaluations (e.g. the other actuation mode) to draw in "
+                         "pareto.png beside this one")
     ap.add_argument("--no-scheduled-synchronous", action="store_true",
                     help="skip the scheduled_synchronous oracle (the synchronous law's tuning candidates, the best "
                          "chosen per frequency: the longest baseline)")
@@ -238,6 +268,7 @@ def main(argv=None):
             print(f"no complete trained runs under {args.log_dir}/ (train one with `python train.py --algo sac`, or "
                   "pass --models); evaluating the baselines only")
     configs = [check_model_file(p) for p in model_paths]
+    others = [_read_other_summary(p) for p in args.pareto_with]
 
     import torch
 
@@ -288,12 +319,17 @@ def main(argv=None):
         from agents.evaluation import centrifugal_load_per_kg
 
         loads = np.array([0.1, 0.2, 0.3, 0.5]) * centrifugal_load_per_kg(physics)
-    tuned = load_tuned(TUNED_PATH)
-    tuned_here = physics_identity(tuned_env_kwargs(TUNED_PATH)) == physics_identity(physics)
+    # the laws tuned in this physics: agents/tuned_laws*.json whose env_kwargs match it
+    tuned_path = next((p for p in sorted(TUNED_PATH.parent.glob("tuned_laws*.json"))
+                       if physics_identity(tuned_env_kwargs(p)) == physics_identity(physics)), TUNED_PATH)
+    tuned = load_tuned(tuned_path)
+    tuned_here = physics_identity(tuned_env_kwargs(tuned_path)) == physics_identity(physics)
     if not tuned_here:
-        print(f"warning: the classical laws in {TUNED_PATH.name} were tuned in other physics "
-              f"({tuned_env_kwargs(TUNED_PATH) or 'default'}); their rows are marked tuned_in_this_physics=false "
+        print(f"warning: the classical laws in {tuned_path.name} were tuned in other physics "
+              f"({tuned_env_kwargs(tuned_path) or 'default'}); their rows are marked tuned_in_this_physics=false "
               "(re-tune with python -m agents.tuning)")
+    else:
+        print(f"classical laws tuned in this physics: {tuned_path.name}")
     default_env = _default_env_id()
     sac_runs = [(p, cfg) for p, _, algo, cfg, _ in loaded if algo == "sac" and p.name == "model.zip"]
     untrained = [] if args.no_untrained else sac_runs
@@ -353,14 +389,17 @@ def main(argv=None):
     agents = list(zip(agent_meta, agent_frs))
 
     ref_ms = float(np.mean(best.tip_amplitude[best.in_band] ** 2))
-    rows = [_row(best, ref, ref_ms, damper_mass_kg=best.params["damper_mass_kg"]) | {"name": "passive_optimum"}]
-    rows += [_row(fr, ref, ref_ms) for fr in sweep]
-    rows.append(_row(oracle, ref, ref_ms))
-    rows += [_row(fr, ref, ref_ms) for fr in laws.values()]
+    # dissipative: the design cannot do positive work on the blades (the passive dampers, and
+    # every actuated design when the physics is actuation="dissipative")
+    diss = physics.get("actuation") == "dissipative"
+    rows = [_row(best, ref, ref_ms, True, damper_mass_kg=best.params["damper_mass_kg"]) | {"name": "passive_optimum"}]
+    rows += [_row(fr, ref, ref_ms, True) for fr in sweep]
+    rows.append(_row(oracle, ref, ref_ms, diss))
+    rows += [_row(fr, ref, ref_ms, diss) for fr in laws.values()]
     for group in dict.fromkeys(a for a, _ in agents):
         frs = [fr for a, fr in agents if a == group]
-        rows += [_row(fr, ref, ref_ms) for fr in frs]
-        rows.append(_group_row(group, frs, ref, ref_ms, best.band_peak_stress))
+        rows += [_row(fr, ref, ref_ms, diss) for fr in frs]
+        rows.append(_group_row(group, frs, ref, ref_ms, best.band_peak_stress, diss))
     groups = [{"name": r["name"], "n_seeds": r["n_models"], "iqm_vs_passive_optimum_pct": r["vs_passive_optimum_pct_iqm"],
                "ci95_vs_passive_optimum_pct": r["vs_passive_optimum_pct_ci95"],
                "worst_vs_passive_optimum_pct": r["vs_passive_optimum_pct_worst"],
@@ -381,7 +420,8 @@ def main(argv=None):
     keys = ["name", "band_peak_tip_amplitude_m", "vs_passive_optimum_pct", "vs_passive_optimum_pct_iqm",
             "band_peak_root_stress_pa", "peak_frequency_hz", "band_rms_tip_amplitude_m",
             "band_mean_square_vs_passive_optimum_pct", "actuator_work_per_cycle_at_peak_j",
-            "friction_energy_per_cycle_at_peak_j", "band_peak_std_m", "n_models"]
+            "friction_energy_per_cycle_at_peak_j", "actuator_power_at_peak_w", "dissipative", "band_peak_std_m",
+            "n_models"]
     with open(out / "summary.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
@@ -412,6 +452,7 @@ def main(argv=None):
             agent_ctrl = (PolicyController(model, best_agent.name, norm), agent_kwargs(cfg.get("env_kwargs") or {}))
         plots.make_all(out, settings, best, sweep, oracle, laws, [fr for _, fr in agents], rows,
                        best_law, tuned, agent_ctrl, env_kwargs=physics)
+        plots.pareto_plot(out / "pareto.png", [(_mode_label(physics), rows)] + others)
     print(f"wrote {out}/summary.json, summary.csv, frequency_response.csv"
           + ("" if args.no_plots else " and PNG plots") + f" in {time.time() - t0:.0f} s")
     return summary
@@ -419,8 +460,9 @@ def main(argv=None):
 
 def markdown_table(rows) -> str:
     lines = ["| controller | band-peak tip amplitude (mm) | vs passive optimum | band mean square vs passive optimum "
-             "| root stress (MPa) | peak at (Hz) | friction / actuator work per cycle at the peak (mJ) |",
-             "|---|---|---|---|---|---|---|"]
+             "| root stress (MPa) | peak at (Hz) | friction / actuator work per cycle at the peak (mJ) "
+             "| actuator power at the peak (W) | dissipative |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         amp = f"{r['band_peak_tip_amplitude_m'] * 1e3:.3f}"
         pct = f"{r['vs_passive_optimum_pct']:+.1f} %"
@@ -432,13 +474,18 @@ def markdown_table(rows) -> str:
             pct = (f"IQM {r['vs_passive_optimum_pct_iqm']:+.1f} % [{lo:+.1f}, {hi:+.1f}], worst "
                    f"{r['vs_passive_optimum_pct_worst']:+.1f} %")
             ms += f" ± {r['band_mean_square_vs_passive_optimum_pct_std']:.1f}"
+        power = f"{r['actuator_power_at_peak_w']:+.1f}" if "actuator_power_at_peak_w" in r else "-"
+        diss = "yes" if r.get("dissipative") else "no"
         if "peak_frequency_hz" in r:
             work = (f"{r['friction_energy_per_cycle_at_peak_j'] * 1e3:.0f} / "
                     f"{r['actuator_work_per_cycle_at_peak_j'] * 1e3:+.0f}")
             lines.append(f"| {r['name']} | {amp} | {pct} | {ms} | {r['band_peak_root_stress_pa'] / 1e6:.1f} | "
-                         f"{r['peak_frequency_hz']:.2f} | {work} |")
+                         f"{r['peak_frequency_hz']:.2f} | {work} | {power} | {diss} |")
         else:
-            lines.append(f"| {r['name']} | {amp} | {pct} | {ms} | {r['band_peak_root_stress_pa'] / 1e6:.1f} | - | - |")
+            work = (f"- / {r['actuator_work_per_cycle_at_peak_j'] * 1e3:+.0f}"
+                    if "actuator_work_per_cycle_at_peak_j" in r else "-")
+            lines.append(f"| {r['name']} | {amp} | {pct} | {ms} | {r['band_peak_root_stress_pa'] / 1e6:.1f} | - | "
+                         f"{work} | {power} | {diss} |")
     return "\n".join(lines)
 
 

@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 from .controllers import CLASSICAL_LAWS  # noqa: E402
 from .evaluation import EvalSettings, evaluate_controller, evaluate_passive  # noqa: E402
 
-__all__ = ["make_all"]
+__all__ = ["make_all", "pareto_plot"]
 
 
 def _agent_group(name: str) -> str:
@@ -183,6 +183,42 @@ def _seed_mass_figs(path, sweep):
         a.legend()
         a.grid(alpha=0.3)
     fig.suptitle("At each mass's band-peak frequency, steady state")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def pareto_plot(path, runs):
+    """Band-peak change against the actuator's mean power at the peak, every design of every
+    run: ``runs`` is a list of (label, summary rows), e.g. one evaluation per actuation mode.
+
+    A point left of 0 W absorbs energy (dissipative or net-dissipating), right of it the
+    actuator drives the blades; lower is better. Agent groups are drawn at their seed mean;
+    single seeds are left out, the group row stands for them.
+    """
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    markers = "osD^v"
+    for k, (label, rows) in enumerate(runs):
+        mk = markers[k % len(markers)]
+        groups = {r["name"] for r in rows if "n_models" in r}
+        for r in rows:
+            if "actuator_power_at_peak_w" not in r or _agent_group(r["name"]) in groups and "n_models" not in r:
+                continue
+            if r["name"].startswith("passive_") and r["name"] != "passive_optimum":
+                continue
+            y = r.get("vs_passive_optimum_pct_iqm", r["vs_passive_optimum_pct"])
+            x = r["actuator_power_at_peak_w"]
+            face = "none" if not r.get("dissipative") else None
+            ax.scatter([x], [y], marker=mk, s=40, facecolors=face, edgecolors=f"C{k}", color=f"C{k}")
+            ax.annotate(r["name"], (x, y), fontsize=6, xytext=(3, 2), textcoords="offset points")
+        ax.scatter([], [], marker=mk, color=f"C{k}", label=label)
+    ax.axvline(0.0, color="0.5", lw=0.8)
+    ax.axhline(0.0, color="0.5", lw=0.8)
+    ax.set_xlabel("actuator mean power on the blades at the band peak's frequency (W; < 0 absorbs)")
+    ax.set_ylabel("band-peak tip amplitude vs passive optimum (%; IQM for agents)")
+    ax.set_title("Vibration reduction against actuator power (filled: strictly dissipative)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

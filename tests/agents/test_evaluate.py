@@ -134,26 +134,32 @@ def test_vecnormalize_statistics_are_applied(tmp_path):
     assert not np.allclose(raw, want)  # the statistics do change the actions
 
 
-def _band_peak_from_info(env_kwargs, settings, policy_for):
-    """Independent recomputation: plain single envs, half peak-to-peak of info['tip_displacement']."""
+def _band_peak_from_info(env_kwargs, settings, policy_for, with_work=False):
+    """Independent recomputation: plain single envs, half peak-to-peak of info['tip_displacement'];
+    with ``with_work``, also (actuator work per cycle over the window from info['actuator_work'],
+    J, and the frequency) at the band peak."""
     import damper_env  # noqa: F401
 
     freqs = np.array(settings["frequencies_hz"])[np.array(settings["in_band"])]
     dt = 1e-3
     n = int(round(settings["duration_s"] / dt))
     nw = int(round(settings["window_s"] / dt))
-    peaks = []
+    peaks, works = [], []
     for f in freqs:
         env = gym.make("damper_env/SemiActiveDamper-v0", max_episode_steps=None, **env_kwargs)
         obs, _ = env.reset(seed=1, options={"excitation_frequency": float(f)})
         tips = []
         for k in range(n):
+            if k == n - nw:
+                w0 = info["actuator_work"]
             obs, _, _, _, info = env.step(policy_for(env, obs))
             if k >= n - nw:
                 tips.append(info["tip_displacement"])
         tips = np.array(tips)
         peaks.append((0.5 * (tips.max(0) - tips.min(0))).max())
-    return max(peaks)
+        works.append((info["actuator_work"] - w0) / (settings["window_s"] * f))
+    i = int(np.argmax(peaks))
+    return (peaks[i], works[i], freqs[i]) if with_work else peaks[i]
 
 
 def test_summary_band_peaks_recomputed_from_info(tmp_path, run_dir):
@@ -180,8 +186,16 @@ def test_summary_band_peaks_recomputed_from_info(tmp_path, run_dir):
         load = p["mean"] + p["amplitude"] * math.cos(math.atan2(obs[5], obs[6]) + p["phase"])
         return np.array([2 * load / env.unwrapped.sim.max_load - 1], np.float32).clip(-1, 1)
 
-    peak = _band_peak_from_info({"excitation_amplitude": 60.0}, st, sync)
-    assert peak == pytest.approx(rows["synchronous_modulation"]["band_peak_tip_amplitude_m"], rel=0.02)
+    peak, work, f_peak = _band_peak_from_info({"excitation_amplitude": 60.0}, st, sync, with_work=True)
+    row = rows["synchronous_modulation"]
+    assert peak == pytest.approx(row["band_peak_tip_amplitude_m"], rel=0.02)
+    # the energy columns (issue 12): the law's actuator pumps energy, the passive dampers do none
+    assert f_peak == pytest.approx(row["peak_frequency_hz"])
+    assert work > 0.0
+    assert row["actuator_work_per_cycle_at_peak_j"] == pytest.approx(work, rel=0.05)
+    assert row["actuator_power_at_peak_w"] == pytest.approx(work * f_peak, rel=0.05)
+    assert row["dissipative"] is False
+    assert opt["dissipative"] is True and opt["actuator_work_per_cycle_at_peak_j"] == 0.0
     # the agent's row exists, evaluated in its own physics, with its group in "groups"
     # (a 1 ms agent: its group carries the env's suffix, since train.py's default is the per-cycle env)
     assert "sac_1ms_seed0" in rows
@@ -255,3 +269,39 @@ def test_per_frequency_oracle_takes_the_minimum_at_each_frequency():
     np.testing.assert_array_equal(out.root_stress, [20.0, 10.0, 5.0])
     assert out.params["best_params_per_frequency"] == ["B", "A", "C"]
     assert out.band_peak == 2.0
+
+
+def test_dissipative_mode_rows_absorb_energy(tmp_path):
+    """The strictly dissipative mode on the quick grid, no models: every row is marked
+    ``dissipative``, the laws are the ones tuned in this mode
+    (``agents/tuned_laws_dissipative.json``), and no design's actuator does positive work
+    per cycle at its peak beyond 1e-3 of the friction dissipation there (the invariant the
+    core enforces). Then the Pareto plot of both modes (smoke: the file is written)."""
+    from agents import plots
+
+    out = tmp_path / "diss"
+    data = evaluate.main(["--quick", "--no-plots", "--no-scheduled-synchronous", "--env-kwargs",
+                          "actuation=dissipative", "--log-dir", str(tmp_path / "none"), "--out", str(out)])
+    assert data["env_kwargs"] == {"actuation": "dissipative"}
+    rows = {r["name"]: r for r in data["controllers"]}
+    for r in rows.values():
+        assert r["dissipative"] is True, r["name"]
+        assert r["actuator_work_per_cycle_at_peak_j"] <= 1e-3 * r["friction_energy_per_cycle_at_peak_j"], r["name"]
+    assert rows["synchronous_modulation"]["params"]["tuned_in_this_physics"] is True
+    # the force actuator's quick evaluation, for the second mode of the plot
+    data2 = evaluate.main(["--quick", "--no-plots", "--no-scheduled-synchronous", "--log-dir",
+                           str(tmp_path / "none"), "--out", str(tmp_path / "force")])
+    assert not any(r["dissipative"] for r in data2["controllers"] if r["name"] == "synchronous_modulation")
+    path = tmp_path / "pareto.png"
+    plots.pareto_plot(path, [("dissipative", data["controllers"]), ("force", data2["controllers"])])
+    assert path.stat().st_size > 10_000
+
+
+def test_pareto_with_an_unreadable_summary_is_refused_first(tmp_path):
+    bad = tmp_path / "summary.json"
+    bad.write_text("{not json")
+    t0 = time.perf_counter()
+    with pytest.raises(evaluate.EvalError, match=r"--pareto-with .*summary.json: not a readable"):
+        evaluate.main(["--quick", "--log-dir", str(tmp_path / "none"), "--out", str(tmp_path / "o"),
+                       "--pareto-with", str(bad)])
+    assert time.perf_counter() - t0 < 5.0
