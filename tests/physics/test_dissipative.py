@@ -200,3 +200,32 @@ def test_dissipative_mode_converges_with_the_substep():
     assert tip == pytest.approx(tip_f, rel=5e-3)
     assert fric == pytest.approx(fric_f, rel=3e-2)
     assert abs(fric_c / fric_f - 1.0) > 3e-2
+
+
+def test_per_cycle_env_in_dissipative_mode_never_pumps():
+    """The per-cycle env plays its load schedules through the same core: under random
+    schedules and the tuned synchronous law's schedule (which pumps energy with the force
+    actuator) the actuator's work never increases from one decision to the next, and the
+    ledger closes."""
+    from damper_env.envs.per_cycle import SemiActiveDamperCycleEnv
+
+    p = load_tuned()["synchronous_modulation"]
+    for law in ("random", "sync"):
+        env = SemiActiveDamperCycleEnv(actuation="dissipative", excitation_frequency=F_RES)
+        assert env.sim.model.substep == pytest.approx(1.25e-4)
+        _, info = env.reset(seed=5)
+        env.action_space.seed(5)
+        sync = env.action_for_schedule(p["mean"], [p["amplitude"] * np.cos(p["phase"])],
+                                       [-p["amplitude"] * np.sin(p["phase"])])
+        w_prev, pos = info["actuator_work"], 0.0
+        for _ in range(24):
+            a = env.action_space.sample() if law == "random" else sync
+            _, _, _, _, info = env.step(a)
+            pos += max(info["actuator_work"] - w_prev, 0.0)
+            w_prev = info["actuator_work"]
+        e = energy_ledger(env.sim.model, env.sim.states)
+        fric = float(e["friction"].sum())
+        assert fric > 0.1
+        assert pos <= TOL * fric and w_prev <= TOL * fric, (law, pos, w_prev, fric)
+        res = float((e["input"] - e["material"] - e["friction"].sum(1) - e["stored"])[0])
+        assert abs(res) <= 1e-3 * float(e["input"][0]), (law, res)

@@ -1,7 +1,7 @@
 algo: sac
 env_id: damper_env/SemiActiveDamperCycle-v0
 seed: 3
-total_timesteps: 20000
+total_timesteps: 40000
 n_envs: 1
 vec_env: native
 env_kwargs:
@@ -9,7 +9,7 @@ env_kwargs:
 hyperparams:
   env_kwargs:
     resonance_fraction: 0.5
-  n_timesteps: 20000
+  n_timesteps: 40000
   policy: MlpPolicy
   n_envs: 1
   learning_rate: 0.001
@@ -35,25 +35,21 @@ versions:
   scipy: 1.17.1
   numba: 0.68.1
   ray: 2.58.0
-started: 20261214-185038
+started: 20261214-193032
 command:
 - train.py
 - --algo
 - sac
-- --env
-- damper_env/SemiActiveDamperCycle-v0
 - --seeds
 - 0-9
 - --log-dir
-- /work/logs_cyc
+- /work/logs_cyc40
 - --no-progress
 git:
-  commit: 57f84af61b83082ec65ef21992e9dba10ffbb14c
+  commit: b371cae8c15b43db481210b0318b8d02bb9b573b
   dirty: false
-wall_time_s: 411.6
-timesteps_done: 20000
-interrupted: false
 passive_eval_return: -57.92620849609375
-passive_eval_return_note: computed after the run on the same evaluation episodes (post
-  hoc)
-final_eval_return: -36.10824966430664
+wall_time_s: 707.7
+timesteps_done: 40000
+interrupted: false
+final_eval_return: -33.35880661010742

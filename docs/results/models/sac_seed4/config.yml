@@ -1,7 +1,7 @@
 algo: sac
 env_id: damper_env/SemiActiveDamperCycle-v0
 seed: 4
-total_timesteps: 20000
+total_timesteps: 40000
 n_envs: 1
 vec_env: native
 env_kwargs:
@@ -35,25 +35,23 @@ versions:
   scipy: 1.17.1
   numba: 0.68.1
   ray: 2.58.0
-started: 20261214-185721
+started: 20261214-204229
 command:
 - train.py
 - --algo
 - sac
-- --env
-- damper_env/SemiActiveDamperCycle-v0
 - --seeds
-- 0-9
+- 4-9
+- --total-timesteps
+- '40000'
 - --log-dir
-- /work/logs_cyc
+- /work/logs_cyc40b
 - --no-progress
 git:
-  commit: 57f84af61b83082ec65ef21992e9dba10ffbb14c
+  commit: 463d77b51b66d1db8eb88ed35cd761694905e0bd
   dirty: false
-wall_time_s: 243.1
-timesteps_done: 20000
-interrupted: false
 passive_eval_return: -62.11148452758789
-passive_eval_return_note: computed after the run on the same evaluation episodes (post
-  hoc)
-final_eval_return: -44.01061248779297
+wall_time_s: 385.5
+timesteps_done: 40000
+interrupted: false
+final_eval_return: -36.90107345581055

@@ -1,7 +1,7 @@
 algo: sac
 env_id: damper_env/SemiActiveDamperCycle-v0
 seed: 9
-total_timesteps: 20000
+total_timesteps: 40000
 n_envs: 1
 vec_env: native
 env_kwargs:
@@ -35,25 +35,23 @@ versions:
   scipy: 1.17.1
   numba: 0.68.1
   ray: 2.58.0
-started: 20261214-190511
+started: 20261214-205510
 command:
 - train.py
 - --algo
 - sac
-- --env
-- damper_env/SemiActiveDamperCycle-v0
 - --seeds
-- 0-9
+- 4-9
+- --total-timesteps
+- '40000'
 - --log-dir
-- /work/logs_cyc
+- /work/logs_cyc40b
 - --no-progress
 git:
-  commit: 57f84af61b83082ec65ef21992e9dba10ffbb14c
-  dirty: false
-wall_time_s: 191.4
-timesteps_done: 20000
-interrupted: false
+  commit: 004b3c9733eb9d37cbf7f0f486e04437ebbadca8
+  dirty: true
 passive_eval_return: -47.63678741455078
-passive_eval_return_note: computed after the run on the same evaluation episodes (post
-  hoc)
-final_eval_return: -28.365888595581055
+wall_time_s: 361.2
+timesteps_done: 40000
+interrupted: false
+final_eval_return: -26.667634963989258
