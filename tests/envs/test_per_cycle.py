@@ -129,6 +129,11 @@ ORACLE_FREQS = (22.5, 23.8, 26.0)
 def _tip_phasors(model, f):
     """Complex tip amplitudes (L, R), m, of the 1 ms zero-order-held command AMP cos(theta + PHI)
     through the actuator lag and the stuck pair: x = Re(X e^{i theta})."""
+    return _phasors(model, f)[list(model.tip_dofs)]
+
+
+def _phasors(model, f):
+    """Complex amplitudes of every DOF of the stuck pair under that command (see ``_tip_phasors``)."""
     G, kc, cc = model.gap_matrix, model.contact_stiffness, model.contact_damping
     Ks = model.stiffness + G.T @ (kc[:, None] * G)
     Cs = model.damping + G.T @ (cc[:, None] * G)
@@ -138,8 +143,7 @@ def _tip_phasors(model, f):
     tau = model.scenario.actuator.time_constant
     h = 0.5 * w * CONTROL_PERIOD  # hold over one control period: delay dt/2, gain sinc
     hold = math.sin(h) / h * np.exp(-1j * h)
-    X = np.linalg.solve(Ks - w * w * model.mass + 1j * w * Cs, e) * AMP * np.exp(1j * PHI) * hold / (1 + 1j * w * tau)
-    return X[list(model.tip_dofs)]
+    return np.linalg.solve(Ks - w * w * model.mass + 1j * w * Cs, e) * AMP * np.exp(1j * PHI) * hold / (1 + 1j * w * tau)
 
 
 @pytest.mark.parametrize("f", ORACLE_FREQS)
@@ -334,17 +338,8 @@ def test_stress_term_against_the_frequency_domain_solution():
         assert r == pytest.approx(info["reward_vibration"] + info["reward_stress"], rel=1e-12)
         if k >= n - 10:
             terms.append(info["reward_stress"])
-    m = env.unwrapped.model if hasattr(env, "unwrapped") else env.model
-    G, kc, cc = m.gap_matrix, m.contact_stiffness, m.contact_damping
-    Ks = m.stiffness + G.T @ (kc[:, None] * G)
-    Cs = m.damping + G.T @ (cc[:, None] * G)
-    e = np.zeros(m.n_dof)
-    e[m.radial_dof] = 1.0
-    w = 2 * math.pi * f
-    h = 0.5 * w * CONTROL_PERIOD
-    hold = math.sin(h) / h * np.exp(-1j * h)
-    X = np.linalg.solve(Ks - w * w * m.mass + 1j * w * Cs, e) * AMP * np.exp(1j * PHI) * hold / (
-        1 + 1j * w * m.scenario.actuator.time_constant)
+    m = env.model
+    X = _phasors(m, f)
     c = root_stress_coefficients(m.scenario)
     ne = m.scenario.n_elements
     S = np.array([c @ X[0:2], c @ X[2 * ne:2 * ne + 2]])
