@@ -54,6 +54,7 @@ def main(argv=None):
     physics = next(iter(kws.values()))
     _, best = passive_sweep(freqs, in_band, settings, env_kwargs=physics)
     ref = best.band_peak
+    ref_stress = best.band_peak_stress
     print(f"passive optimum: {best.params['damper_mass_kg']} kg, band peak {ref * 1e3:.3f} mm")
     out = {"passive_optimum_band_peak_m": ref, "env_kwargs": physics, "variants": {}}
     for name, pattern, runs in plan:
@@ -64,17 +65,26 @@ def main(argv=None):
                     continue
                 fr = evaluate_model(str(Path(run) / which), freqs, in_band, settings, name)
                 pct = 100.0 * (fr.band_peak / ref - 1.0)
+                spct = 100.0 * (fr.band_peak_stress / ref_stress - 1.0)
                 rows.append({"run": run, "model": which, "seed": fr.params.get("seed"),
                              "band_peak_tip_amplitude_m": fr.band_peak, "peak_frequency_hz": fr.peak_frequency,
-                             "vs_passive_optimum_pct": pct})
+                             "vs_passive_optimum_pct": pct, "band_peak_root_stress_pa": fr.band_peak_stress,
+                             "root_stress_vs_passive_optimum_pct": spct})
                 print(f"{name:12s} seed {fr.params.get('seed')} {which:26s} {fr.band_peak * 1e3:.3f} mm at "
-                      f"{fr.peak_frequency:.1f} Hz  {pct:+.1f} %", flush=True)
+                      f"{fr.peak_frequency:.1f} Hz  {pct:+.1f} %; root stress {fr.band_peak_stress / 1e6:.1f} MPa "
+                      f"({spct:+.1f} %)", flush=True)
         summary = {}
         for which in ("model.zip", "best_model/best_model.zip"):
             p = [r["vs_passive_optimum_pct"] for r in rows if r["model"] == which]
+            sp = [r["root_stress_vs_passive_optimum_pct"] for r in rows if r["model"] == which]
             if p:
                 summary[which] = evaluate.iqm_summary(p) | {"per_seed_pct": p}
-                print(f"{name:12s} {which:26s} IQM {summary[which]['iqm']:+.1f} %, worst {summary[which]['worst']:+.1f} %")
+                summary[which]["root_stress"] = evaluate.iqm_summary(sp) | {"per_seed_pct": sp}
+                lo, hi = summary[which]["ci95"]
+                slo, shi = summary[which]["root_stress"]["ci95"]
+                print(f"{name:12s} {which:26s} IQM {summary[which]['iqm']:+.1f} % [{lo:+.1f}, {hi:+.1f}], worst "
+                      f"{summary[which]['worst']:+.1f} %; root stress IQM {summary[which]['root_stress']['iqm']:+.1f} % "
+                      f"[{slo:+.1f}, {shi:+.1f}]")
         out["variants"][name] = {"glob": pattern, "models": rows, "summary": summary}
     out["wall_time_s"] = round(time.time() - t0, 1)
     Path(args.out).write_text(json.dumps(out, indent=1))
