@@ -1,6 +1,6 @@
 """Train an SB3 agent on a damper_env env (SAC's default: the per-cycle damper_env/SemiActiveDamperCycle-v0).
 
-    python train.py --algo sac                 # the main job: 40k per-cycle decisions, about 7 min on 1 core
+    python train.py --algo sac                 # the main job: 40k per-cycle decisions, about 6 min on 1 core
     python train.py --algo sac --env damper_env/SemiActiveDamper-v0   # the 1 ms benchmark (400k steps)
     python train.py --algo ppo --seed 3 --total-timesteps 50000
     python train.py --algo td3 --env-kwargs damper_mass=0.1 --hyperparams learning_rate=3e-4

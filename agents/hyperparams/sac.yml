@@ -29,14 +29,18 @@ damper_env/SemiActiveDamper-v0:
 # what `python train.py --algo sac` trains: one decision per excitation cycle sets the load's
 # mean and 1x/2x harmonics; 48 decisions per episode. gamma = 0.95 per cycle is a horizon of
 # about 20 cycles, the order of the 1 s settling time (the 1 ms env's 0.99 per ms is 2.3
-# cycles). 40k decisions (README, Results): 10 seeds give a band-peak IQM of -27.3 %
-# against the passive optimum, worst seed -19.5 %; at 20k the same seeds gave -22.6 %,
-# worst -5.1 % (the weak seeds improve most with the longer run); 429 s alone on one core.
+# cycles). stress_weight = 1 adds the root bending stress to the reward (tips and root
+# weighed alike). 10 seeds of this default (README, Results): band-peak tip IQM -27.6 %
+# [-28.7, -26.5] and root stress IQM -25.4 % against the passive optimum, worst seed -25.1 %;
+# 350 s alone on one core.
+# The tip-only reward (stress_weight 0) gave -27.3 % [-29.2, -24.1] with root stress +7.0 %,
+# and at 20k decisions -22.6 % (the weak seeds improve most with the longer run).
 # gSDE was no better on one seed, so white noise: here it perturbs a whole cycle's load
 # schedule, not single 1 ms samples.
 damper_env/SemiActiveDamperCycle-v0:
   env_kwargs:
     resonance_fraction: 0.5
+    stress_weight: 1.0
   n_timesteps: 40000
   policy: 'MlpPolicy'
   n_envs: 1

@@ -6,6 +6,7 @@ n_envs: 1
 vec_env: native
 env_kwargs:
   resonance_fraction: 0.5
+  stress_weight: 1.0
 hyperparams:
   env_kwargs:
     resonance_fraction: 0.5
@@ -35,21 +36,23 @@ versions:
   scipy: 1.17.1
   numba: 0.68.1
   ray: 2.58.0
-started: 20261214-191409
+started: 20261214-215450
 command:
 - train.py
 - --algo
 - sac
 - --seeds
-- 0-9
+- 0-3
+- --env-kwargs
+- stress_weight=1.0
 - --log-dir
-- /work/logs_cyc40
+- /work/logs_stress
 - --no-progress
 git:
-  commit: b371cae8c15b43db481210b0318b8d02bb9b573b
+  commit: c353503a78e41685f321826b194e7cecb8beddf2
   dirty: false
-passive_eval_return: -61.81973648071289
-wall_time_s: 967.7
+passive_eval_return: -120.42446899414062
+wall_time_s: 714.8
 timesteps_done: 40000
 interrupted: false
-final_eval_return: -40.88667678833008
+final_eval_return: -76.89596557617188

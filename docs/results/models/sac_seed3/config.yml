@@ -6,6 +6,7 @@ n_envs: 1
 vec_env: native
 env_kwargs:
   resonance_fraction: 0.5
+  stress_weight: 1.0
 hyperparams:
   env_kwargs:
     resonance_fraction: 0.5
@@ -35,21 +36,23 @@ versions:
   scipy: 1.17.1
   numba: 0.68.1
   ray: 2.58.0
-started: 20261214-193032
+started: 20261214-220650
 command:
 - train.py
 - --algo
 - sac
 - --seeds
-- 0-9
+- 0-3
+- --env-kwargs
+- stress_weight=1.0
 - --log-dir
-- /work/logs_cyc40
+- /work/logs_stress
 - --no-progress
 git:
-  commit: b371cae8c15b43db481210b0318b8d02bb9b573b
+  commit: 374cbf151eeb7b47db6378dfa1a7a4e2843f61a8
   dirty: false
-passive_eval_return: -57.92620849609375
-wall_time_s: 707.7
+passive_eval_return: -108.89310455322266
+wall_time_s: 403.5
 timesteps_done: 40000
 interrupted: false
-final_eval_return: -33.35880661010742
+final_eval_return: -64.28315734863281

@@ -6,10 +6,11 @@ n_envs: 1
 vec_env: native
 env_kwargs:
   resonance_fraction: 0.5
+  stress_weight: 1.0
 hyperparams:
   env_kwargs:
     resonance_fraction: 0.5
-  n_timesteps: 20000
+  n_timesteps: 40000
   policy: MlpPolicy
   n_envs: 1
   learning_rate: 0.001
@@ -35,23 +36,23 @@ versions:
   scipy: 1.17.1
   numba: 0.68.1
   ray: 2.58.0
-started: 20261214-204229
+started: 20261214-221410
 command:
 - train.py
 - --algo
 - sac
 - --seeds
 - 4-9
-- --total-timesteps
-- '40000'
+- --env-kwargs
+- stress_weight=1.0
 - --log-dir
-- /work/logs_cyc40b
+- /work/logs_stress
 - --no-progress
 git:
-  commit: 463d77b51b66d1db8eb88ed35cd761694905e0bd
+  commit: 374cbf151eeb7b47db6378dfa1a7a4e2843f61a8
   dirty: false
-passive_eval_return: -62.11148452758789
-wall_time_s: 385.5
+passive_eval_return: -117.06964111328125
+wall_time_s: 589.6
 timesteps_done: 40000
 interrupted: false
-final_eval_return: -36.90107345581055
+final_eval_return: -68.91683197021484

@@ -6,10 +6,11 @@ n_envs: 1
 vec_env: native
 env_kwargs:
   resonance_fraction: 0.5
+  stress_weight: 1.0
 hyperparams:
   env_kwargs:
     resonance_fraction: 0.5
-  n_timesteps: 20000
+  n_timesteps: 40000
   policy: MlpPolicy
   n_envs: 1
   learning_rate: 0.001
@@ -35,23 +36,23 @@ versions:
   scipy: 1.17.1
   numba: 0.68.1
   ray: 2.58.0
-started: 20261214-204229
+started: 20261214-221411
 command:
 - train.py
 - --algo
 - sac
 - --seeds
 - 4-9
-- --total-timesteps
-- '40000'
+- --env-kwargs
+- stress_weight=1.0
 - --log-dir
-- /work/logs_cyc40b
+- /work/logs_stress
 - --no-progress
 git:
-  commit: 463d77b51b66d1db8eb88ed35cd761694905e0bd
+  commit: 374cbf151eeb7b47db6378dfa1a7a4e2843f61a8
   dirty: false
-passive_eval_return: -61.08530807495117
-wall_time_s: 383.9
+passive_eval_return: -117.69578552246094
+wall_time_s: 586.1
 timesteps_done: 40000
 interrupted: false
-final_eval_return: -35.97773742675781
+final_eval_return: -71.05559539794922

@@ -6,10 +6,11 @@ n_envs: 1
 vec_env: native
 env_kwargs:
   resonance_fraction: 0.5
+  stress_weight: 1.0
 hyperparams:
   env_kwargs:
     resonance_fraction: 0.5
-  n_timesteps: 20000
+  n_timesteps: 40000
   policy: MlpPolicy
   n_envs: 1
   learning_rate: 0.001
@@ -35,23 +36,23 @@ versions:
   scipy: 1.17.1
   numba: 0.68.1
   ray: 2.58.0
-started: 20261214-204905
+started: 20261214-222405
 command:
 - train.py
 - --algo
 - sac
 - --seeds
 - 4-9
-- --total-timesteps
-- '40000'
+- --env-kwargs
+- stress_weight=1.0
 - --log-dir
-- /work/logs_cyc40b
+- /work/logs_stress
 - --no-progress
 git:
-  commit: 004b3c9733eb9d37cbf7f0f486e04437ebbadca8
+  commit: 374cbf151eeb7b47db6378dfa1a7a4e2843f61a8
   dirty: true
-passive_eval_return: -69.24928283691406
-wall_time_s: 359.3
+passive_eval_return: -130.15475463867188
+wall_time_s: 407.5
 timesteps_done: 40000
 interrupted: false
-final_eval_return: -38.791099548339844
+final_eval_return: -76.42540740966797

@@ -6,10 +6,11 @@ n_envs: 1
 vec_env: native
 env_kwargs:
   resonance_fraction: 0.5
+  stress_weight: 1.0
 hyperparams:
   env_kwargs:
     resonance_fraction: 0.5
-  n_timesteps: 20000
+  n_timesteps: 40000
   policy: MlpPolicy
   n_envs: 1
   learning_rate: 0.001
@@ -35,23 +36,23 @@ versions:
   scipy: 1.17.1
   numba: 0.68.1
   ray: 2.58.0
-started: 20261214-205505
+started: 20261214-223037
 command:
 - train.py
 - --algo
 - sac
 - --seeds
 - 4-9
-- --total-timesteps
-- '40000'
+- --env-kwargs
+- stress_weight=1.0
 - --log-dir
-- /work/logs_cyc40b
+- /work/logs_stress
 - --no-progress
 git:
-  commit: 004b3c9733eb9d37cbf7f0f486e04437ebbadca8
-  dirty: true
-passive_eval_return: -55.4885139465332
-wall_time_s: 345.6
+  commit: 5ce1eb2f0665ed80c0cb3833c5061dd2f09fd1af
+  dirty: false
+passive_eval_return: -104.51828002929688
+wall_time_s: 392.1
 timesteps_done: 40000
 interrupted: false
-final_eval_return: -32.65746307373047
+final_eval_return: -64.20530700683594
