@@ -138,7 +138,7 @@ def _group_row(name, frs, ref, ref_ms, stress_ref, dissipative=False):
     }
 
 
-ENV_1MS = "damper_env/SemiActiveDamper-v0"
+from damper_env import CYCLE_ENV_ID, ENV_ID as ENV_1MS  # noqa: E402
 
 
 def _mode_label(physics: dict) -> str:
@@ -165,10 +165,8 @@ def _default_env_id() -> str:
 
 def _short(env_id) -> str:
     """Group-name suffix of an env that is not train.py's default: '1ms' or 'cycle'."""
-    import damper_env
-
     env_id = env_id or ENV_1MS
-    return {ENV_1MS: "1ms", getattr(damper_env, "CYCLE_ENV_ID", None): "cycle"}.get(env_id, env_id.rsplit("/", 1)[-1])
+    return {ENV_1MS: "1ms", CYCLE_ENV_ID: "cycle"}.get(env_id, env_id.rsplit("/", 1)[-1])
 
 
 def _run(tasks, args) -> dict:
@@ -276,7 +274,7 @@ def main(argv=None):
 
     from agents.controllers import CLASSICAL_LAWS, ConstantLoad, PolicyController
     from agents.evaluation import PASSIVE_MASSES, EvalSettings, combine_oracle, frequency_grid, oracle_loads
-    from agents.tuning import TUNED_PATH, load_tuned, tuned_env_kwargs
+    from agents.tuning import load_tuned, tuned_env_kwargs, tuned_path_for
 
     loaded = []
     for path, cfg in zip(model_paths, configs):
@@ -319,9 +317,7 @@ def main(argv=None):
         from agents.evaluation import centrifugal_load_per_kg
 
         loads = np.array([0.1, 0.2, 0.3, 0.5]) * centrifugal_load_per_kg(physics)
-    # the laws tuned in this physics: agents/tuned_laws*.json whose env_kwargs match it
-    tuned_path = next((p for p in sorted(TUNED_PATH.parent.glob("tuned_laws*.json"))
-                       if physics_identity(tuned_env_kwargs(p)) == physics_identity(physics)), TUNED_PATH)
+    tuned_path = tuned_path_for(physics)
     tuned = load_tuned(tuned_path)
     tuned_here = physics_identity(tuned_env_kwargs(tuned_path)) == physics_identity(physics)
     if not tuned_here:

@@ -202,9 +202,9 @@ def pareto_plot(path, runs):
         mk = markers[k % len(markers)]
         groups = {r["name"] for r in rows if "n_models" in r}
         for r in rows:
-            if "actuator_power_at_peak_w" not in r or _agent_group(r["name"]) in groups and "n_models" not in r:
-                continue
-            if r["name"].startswith("passive_") and r["name"] != "passive_optimum":
+            is_seed = "n_models" not in r and _agent_group(r["name"]) in groups
+            other_mass = r["name"].startswith("passive_") and r["name"] != "passive_optimum"
+            if "actuator_power_at_peak_w" not in r or is_seed or other_mass:
                 continue
             y = r.get("vs_passive_optimum_pct_iqm", r["vs_passive_optimum_pct"])
             x = r["actuator_power_at_peak_w"]

@@ -33,14 +33,16 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from damper_env import CYCLE_ENV_ID, ENV_ID
+
 ALGOS = ("sac", "td3", "ppo")
 #: The env that ``train.py`` trains on without ``--env``: change it here, and only here.
 #: the 1 ms benchmark env
-ENV_1MS = "damper_env/SemiActiveDamper-v0"
+ENV_1MS = ENV_ID
 #: what ``python train.py --algo sac`` trains: the per-cycle formulation (README, Results)
-DEFAULT_ENV_ID = "damper_env/SemiActiveDamperCycle-v0"
+DEFAULT_ENV_ID = CYCLE_ENV_ID
 #: The env id that the native batched SB3 adapter (``SB3VecEnv``) implements.
-NATIVE_VEC_ENV_ID = "damper_env/SemiActiveDamper-v0"
+NATIVE_VEC_ENV_ID = ENV_ID
 HYPER_DIR = Path(__file__).resolve().parent / "hyperparams"
 #: The evaluation env of a run of seed S uses seed S + EVAL_SEED_OFFSET.
 EVAL_SEED_OFFSET = 10_000

@@ -19,7 +19,7 @@ import numpy as np
 from .controllers import CLASSICAL_LAWS
 from .evaluation import EvalSettings, centrifugal_load_per_kg, evaluate_controller
 
-__all__ = ["search_space", "reduced_space", "tune", "TUNED_PATH", "load_tuned", "tuned_env_kwargs"]
+__all__ = ["search_space", "reduced_space", "tune", "TUNED_PATH", "load_tuned", "tuned_env_kwargs", "tuned_path_for"]
 
 TUNED_PATH = Path(__file__).with_name("tuned_laws.json")
 
@@ -119,6 +119,16 @@ def load_tuned(path: Path = TUNED_PATH) -> dict:
     """{law: params} of the tuned laws."""
     data = json.loads(Path(path).read_text())
     return {k: v["best"]["params"] for k, v in data["laws"].items()}
+
+
+def tuned_path_for(env_kwargs) -> Path:
+    """The ``agents/tuned_laws*.json`` whose laws were tuned in the physics of ``env_kwargs``
+    (``agents.model_eval.physics_identity``), else the default ``TUNED_PATH``."""
+    from agents.model_eval import physics_identity
+
+    want = physics_identity(env_kwargs or {})
+    return next((p for p in sorted(TUNED_PATH.parent.glob("tuned_laws*.json"))
+                 if physics_identity(tuned_env_kwargs(p)) == want), TUNED_PATH)
 
 
 def tuned_env_kwargs(path: Path = TUNED_PATH) -> dict:

@@ -76,8 +76,12 @@ def root_stress(states: np.ndarray, scenario: ScenarioParams, coefficients: np.n
     c = root_stress_coefficients(scenario) if coefficients is None else coefficients
     ne = scenario.n_elements
     st = np.atleast_2d(states)
-    return np.stack([st[:, 0] * c[0] + st[:, 1] * c[1],
-                     st[:, 2 * ne] * c[0] + st[:, 2 * ne + 1] * c[1]], axis=1)
+    return _stress_pair(st[:, 0], st[:, 1], st[:, 2 * ne], st[:, 2 * ne + 1], c)
+
+
+def _stress_pair(w_l, psi_l, w_r, psi_r, c) -> np.ndarray:
+    """(left, right) root stress from each blade's first-node (w1, psi1), shape (n, 2)."""
+    return np.stack([w_l * c[0] + psi_l * c[1], w_r * c[0] + psi_r * c[1]], axis=-1)
 
 
 # ------------------------------------------------------------------- cycle integration
@@ -377,9 +381,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         return np.array([m[18], m[19], m[20], m[0] / PLATFORM_REF, m[5], m[6], stress[0], stress[1]])
 
     def _stress_now(self) -> np.ndarray:
-        st = self.sim.states[0]
-        c, ne = self._coef, self._ne
-        return np.array([st[0] * c[0] + st[1] * c[1], st[2 * ne] * c[0] + st[2 * ne + 1] * c[1]])
+        return root_stress(self.sim.states[:1], self.cfg.scenario, self._coef)[0]
 
     def _cycle_steps(self) -> int:
         j = self._cycle
@@ -427,8 +429,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
             obs4[i] = sim.obs[0, 4]
             fric[i] = m[9:11]
             states[i] = sim.states[0, cols]
-        rows[:, 6] = states[:, 0] * self._coef[0] + states[:, 1] * self._coef[1]
-        rows[:, 7] = states[:, 2] * self._coef[0] + states[:, 3] * self._coef[1]
+        rows[:, 6:8] = _stress_pair(states[:, 0], states[:, 1], states[:, 2], states[:, 3], self._coef)
         self._k += n
         # divergence guard: keeps the features within their declared bounds
         if not (np.abs(rows[:, 1:3]).max() / TIP_REF <= OBS_BOUND and np.abs(rows[:, 3]).max() <= OBS_BOUND):

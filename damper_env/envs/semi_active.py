@@ -30,8 +30,9 @@ SUBSTEP = 5.0e-4
 #: well below the lag, and converge there (``benchmarks/dissipative_convergence.py``, tuned
 #: synchronous law at 23.5 Hz, 1 ms control: tip 3.591 mm at a 0.5 ms substep, 3.512 /
 #: 3.520 / 3.516 / 3.515 mm at 0.25 / 0.125 / 0.0625 / 0.03125 ms; friction 175 mJ per cycle
-#: at 0.5 ms, 285-289 mJ below). This mode runs at 0.125 ms, about 4x slower than the force
-#: actuator's 0.5 ms (which is converged there: 2.396-2.397 mm over the same substeps).
+#: at 0.5 ms, 285-289 mJ below). This mode runs at 0.125 ms, 4x the force actuator's substeps
+#: (which are converged at 0.5 ms: 2.396-2.397 mm over the same substeps); with its clipping
+#: search the mode is about 15x slower.
 DISSIPATIVE_SUBSTEP = 1.25e-4
 #: time constant of the running mean of each tip that the reward's vibration measure is
 #: taken about, s (see ``SemiActiveDamperEnv``, Rewards)
@@ -224,8 +225,7 @@ def make_config(
         )
     warm = check_real("warmup", warmup, 0.0, 60.0, low_open=False)
     sub_len = DISSIPATIVE_SUBSTEP if actuation == "dissipative" else SUBSTEP
-    if dt > sub_len:
-        n_sub = int(round(dt / sub_len))
+    n_sub = max(1, int(round(dt / sub_len)))
     n_warm = warm / min(sub_len, dt)
     if n_warm > MAX_WARMUP_SUBSTEPS:  # cannot happen within the bounds above; a guard against a hang
         raise ValueError(
@@ -527,7 +527,7 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
     contacts are stiff, so any load rise pushes the wedge outward and is clipped), it has
     to drop the load at every reversal of v_r, and here its holding force is emulated by
     the lagged load, piece by piece, which converges only for pieces well below the lag, so this mode
-    runs the core at ``DISSIPATIVE_SUBSTEP`` = 0.125 ms (4x finer and slower; see ``advance``);
+    runs the core at ``DISSIPATIVE_SUBSTEP`` = 0.125 ms (4x finer, about 15x slower; see ``advance``);
     ``feedforward`` needs ``"semi-active"``.
 
     With ``feedforward={"mean": N0, "amplitude": A, "phase": phi}`` (N, N, rad) the action
