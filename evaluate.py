@@ -138,7 +138,8 @@ def _group_row(name, frs, ref, ref_ms, stress_ref, dissipative=False):
     }
 
 
-from damper_env import CYCLE_ENV_ID, ENV_ID as ENV_1MS  # noqa: E402
+from damper_env import CYCLE_ENV_ID  # noqa: E402
+from damper_env import ENV_ID as ENV_1MS  # noqa: E402
 
 
 def _mode_label(physics: dict) -> str:

@@ -556,6 +556,34 @@ MEAS_FIELDS = (
 )
 
 
+class MeasColumns:
+    """Named columns of ``measure``'s rows, resolved once: read ``meas[:, MEAS.time]`` or
+    ``meas[:, MEAS.tips]``, never a column number. Every name of ``MEAS_FIELDS`` is an int
+    attribute; the pairs (left, right) are slices."""
+
+    __slots__ = (*MEAS_FIELDS, "tip_dynamic", "normal", "friction", "status", "energy_friction", "tips")
+
+    def __init__(self):
+        for i, name in enumerate(MEAS_FIELDS):
+            object.__setattr__(self, name, i)
+        for pair, left in (("tip_dynamic", "tip_dynamic_left"), ("normal", "normal_left"),
+                           ("friction", "friction_left"), ("status", "status_left"),
+                           ("energy_friction", "energy_friction_left"), ("tips", "tip_left")):
+            i = MEAS_FIELDS.index(left)
+            assert MEAS_FIELDS[i + 1] == left.replace("left", "right")
+            object.__setattr__(self, pair, slice(i, i + 2))
+
+    def __setattr__(self, name, value):
+        raise AttributeError("MEAS is read-only")
+
+    def __len__(self) -> int:
+        return len(MEAS_FIELDS)
+
+
+#: the named columns of ``measure``'s output (``MEAS.tips``, ``MEAS.time``, ...)
+MEAS = MeasColumns()
+
+
 @numba.njit(cache=True)
 def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc, out, oidx, oscale, ooff, obs):
     nx = 2 * n + 1

@@ -147,7 +147,7 @@ def _band_peak_from_info(env_kwargs, settings, policy_for, with_work=False):
     peaks, works = [], []
     for f in freqs:
         env = gym.make("damper_env/SemiActiveDamper-v0", max_episode_steps=None, **env_kwargs)
-        obs, _ = env.reset(seed=1, options={"excitation_frequency": float(f)})
+        obs, info = env.reset(seed=1, options={"excitation_frequency": float(f)})
         tips = []
         for k in range(n):
             if k == n - nw:

@@ -13,10 +13,9 @@ from __future__ import annotations
 import json
 import math
 
+import harness
 import numpy as np
 import pytest
-
-import harness
 
 GOLDEN = np.load(harness.ROLLOUTS)
 SAME_MACHINE = json.loads(harness.FINGERPRINT.read_text()) == harness.fingerprint()
