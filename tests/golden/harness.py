@@ -3,7 +3,8 @@
 This is a *regression* harness, not an oracle: it pins today's numbers so that a change that
 is meant to move none of them (a split of modules, a rename) can prove it did not. Record
 with ``python tests/golden/harness.py --record`` (only when a change is *meant* to move
-numbers, and say so in the commit); ``tests/golden/test_golden.py`` replays.
+numbers, and say so in the commit); ``tests/golden/test_golden.py`` replays. Both run the
+rollouts in a fresh process with an empty numba cache (``fresh_env``).
 
 Each rollout is a flat dict ``{key: array}``: observations, rewards, terminated/truncated
 flags and every numeric leaf of ``info`` at every step (``info["energy"]["friction"]`` is
@@ -169,24 +170,57 @@ def evaluate_quick(out: Path) -> dict:
     root = HERE.parent.parent
     subprocess.run([sys.executable, str(root / "evaluate.py"), "--quick", "--workers", "1", "--out", str(out),
                     "--models", str(root / "docs/results/models/sac_seed0"), "--no-plots"],
-                   check=True, cwd=root, capture_output=True)
+                   check=True, cwd=root, capture_output=True, env=fresh_env(out / "numba_cache"))
     return json.loads((out / "summary.json").read_text())
+
+
+def fresh_env(cache_dir: Path) -> dict:
+    """The environment of a process whose numba kernels are compiled afresh.
+
+    The core's substep kernel is compiled with ``fastmath``; a kernel loaded from numba's
+    on-disk cache and one compiled in the process differ in the last bits of the energy
+    ledger (seen here: ``actuator_work`` by up to 7e-15 J). A clean clone, as in CI,
+    always compiles afresh, so the golden files are recorded, and replayed, that way:
+    with an empty ``NUMBA_CACHE_DIR``.
+    """
+    import os
+
+    return {**os.environ, "NUMBA_CACHE_DIR": str(cache_dir)}
+
+
+def write_rollouts(path: Path) -> int:
+    data = {f"{mode}/{k}": v for mode, d in rollouts().items() for k, v in d.items()}
+    np.savez_compressed(path, **data)
+    return len(data)
+
+
+def replay_fresh(out: Path) -> Path:
+    """Run the rollouts in a fresh process with an empty numba cache; return the npz path."""
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "rollouts.npz"
+    subprocess.run([sys.executable, __file__, "--write", str(path)], check=True, cwd=HERE.parent.parent,
+                   env=fresh_env(out / "numba_cache"), capture_output=True)
+    return path
 
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--record", action="store_true", help="overwrite the golden files")
+    ap.add_argument("--write", metavar="NPZ", help="write the rollouts of this process to NPZ (no golden file)")
     args = ap.parse_args(argv)
+    if args.write:
+        write_rollouts(Path(args.write))
+        return
     if not args.record:
         ap.error("pass --record to overwrite the golden files (pytest tests/golden replays them)")
-    data = {f"{mode}/{k}": v for mode, d in rollouts().items() for k, v in d.items()}
-    np.savez_compressed(ROLLOUTS, **data)
-    FINGERPRINT.write_text(json.dumps(fingerprint(), indent=1) + "\n")
+    import shutil
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:
-        EVAL_SUMMARY.write_text(json.dumps(evaluate_quick(Path(tmp)), indent=1) + "\n")
-    print(f"wrote {ROLLOUTS.name} ({len(data)} arrays), {FINGERPRINT.name}, {EVAL_SUMMARY.name}")
+        shutil.copyfile(replay_fresh(Path(tmp) / "rollouts"), ROLLOUTS)
+        EVAL_SUMMARY.write_text(json.dumps(evaluate_quick(Path(tmp) / "eval"), indent=1) + "\n")
+    FINGERPRINT.write_text(json.dumps(fingerprint(), indent=1) + "\n")
+    print(f"wrote {ROLLOUTS.name}, {FINGERPRINT.name}, {EVAL_SUMMARY.name}")
 
 
 if __name__ == "__main__":

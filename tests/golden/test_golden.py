@@ -23,8 +23,13 @@ MODES = sorted({k.split("/", 1)[0] for k in GOLDEN.files})
 
 
 @pytest.fixture(scope="module")
-def replay():
-    return harness.rollouts()
+def replay(tmp_path_factory):
+    data = np.load(harness.replay_fresh(tmp_path_factory.mktemp("golden")))
+    out: dict = {}
+    for k in data.files:
+        mode, key = k.split("/", 1)
+        out.setdefault(mode, {})[key] = data[k]
+    return out
 
 
 def _tolerance(key: str) -> float:
