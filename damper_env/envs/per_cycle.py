@@ -9,7 +9,10 @@ import numpy as np
 from gymnasium import spaces
 
 from ..physics import core
-from ..physics.params import ScenarioParams, check_real
+from ..physics.params import check_real
+
+# moved to damper_env.physics.stress; re-exported for existing imports
+from ..physics.stress import STRESS_REF, _stress_pair, root_stress, root_stress_coefficients  # noqa: F401
 from .render import RenderMixin
 from .semi_active import (
     OBS_BOUND,
@@ -46,42 +49,6 @@ FEATURE_BOUND = 4.0 * OBS_BOUND
 #: features of one cycle: 1x and 2x cos/sin of both tips, 1x cos/sin of the platform gap
 _N_TIP_FEATURES = 8
 _N_REL_FEATURES = 2
-#: reference root bending stress of the reward's stress term, Pa: about the root stress that
-#: goes with a TIP_REF (2 mm) tip amplitude in the first bending pair (the passive optimum's
-#: band peak: 3.57 mm and 32.5 MPa, i.e. 18 MPa per 2 mm)
-STRESS_REF = 20.0e6
-
-
-# ------------------------------------------------------------------ root bending stress
-def root_stress_coefficients(scenario: ScenarioParams) -> np.ndarray:
-    """Root bending stress per unit (w1, psi1) of a blade, sigma = M c / I, Pa per (m, rad), (2,).
-
-    (w1, psi1) are the deflection and rotation of the first free node; the reaction moment
-    at the clamped node 0 is the first element's stiffness row ``ke[1, 2:4] @ (w1, psi1)``,
-    and the outer fibre sits at c = sqrt(12 I / A) / 2 (a rectangular section).
-    """
-    from ..physics.beam import element_matrices
-
-    b = scenario.beam
-    ke = element_matrices(b, b.length / scenario.n_elements)[1]
-    half_thickness = 0.5 * math.sqrt(12.0 * b.second_moment / b.area)
-    return ke[1, 2:4] * half_thickness / b.second_moment
-
-
-def root_stress(states: np.ndarray, scenario: ScenarioParams, coefficients: np.ndarray | None = None) -> np.ndarray:
-    """Root bending stress of the (left, right) blade of each state, Pa, shape (n, 2).
-
-    The left blade's (w1, psi1) are state columns 0-1, the right blade's 2 n_e and 2 n_e + 1.
-    """
-    c = root_stress_coefficients(scenario) if coefficients is None else coefficients
-    ne = scenario.n_elements
-    st = np.atleast_2d(states)
-    return _stress_pair(st[:, 0], st[:, 1], st[:, 2 * ne], st[:, 2 * ne + 1], c)
-
-
-def _stress_pair(w_l, psi_l, w_r, psi_r, c) -> np.ndarray:
-    """(left, right) root stress from each blade's first-node (w1, psi1), shape (n, 2)."""
-    return np.stack([w_l * c[0] + psi_l * c[1], w_r * c[0] + psi_r * c[1]], axis=-1)
 
 
 # ------------------------------------------------------------------- cycle integration

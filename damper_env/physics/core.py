@@ -7,12 +7,13 @@ is compiled with numba; everything else is vectorised numpy.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numba
 import numpy as np
 
-from .model import DamperModel
+from .model import AUGMENTED_TAIL, DamperModel, Layout
 
 __all__ = [
     "initial_state",
@@ -37,6 +38,17 @@ class DivergenceError(RuntimeError):
     """The simulated state became non-finite or left the physical range."""
 
 
+@functools.cache
+def _kernel_layout(lay: Layout) -> tuple:
+    """The state and augmented indices of ``lay`` in the order the kernels unpack them (the
+    kernels take them as an argument, so a kernel from numba's disk cache never holds stale
+    offsets): nx, load, then ``StateTail`` (z .. w_act), then ``AugmentedTail`` (command .. rate)."""
+    nx = lay.nx
+    aug = AUGMENTED_TAIL
+    return (nx, lay.load, lay.z, lay.time, lay.w_ext, lay.d_mat, lay.d_fric, lay.status, lay.unsettled,
+            lay.stored_ref, lay.w_act, nx + aug.command, nx + aug.one, nx + aug.z, nx + aug.load, nx + aug.rate)
+
+
 @numba.njit(cache=True)
 def _face_forces(kn, kt, cn, ct, mu, st, p, sf, pd, sd, z):
     """(N, T) of one face in status ``st`` (N)."""
@@ -51,25 +63,18 @@ def _face_forces(kn, kt, cn, ct, mu, st, p, sf, pd, sd, z):
 
 @numba.njit(cache=True, fastmath=True)
 def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc, msq, hist,
-             diss, ivr):
+             diss, ivr, lay):
     """Advance every state ``n_sub`` substeps of ``h``. See ``advance``.
 
     ``diss``: the dissipative actuation (``advance(..., dissipative=True)``), with ``ivr`` the
     state index of the wedge's radial velocity; ``diss=False`` is the force actuator.
+    ``lay``: the state and augmented indices, ``_kernel_layout``.
     """
     n_env = states.shape[0]
     n_lev = phi.shape[0] - 1
     units = 1 << n_lev
-    nx = 2 * n + 1
     nz = phi.shape[3]
-    iz = nx
-    it = nx + 2
-    iwe = nx + 3
-    idm = nx + 4
-    idf = nx + 5
-    ist = nx + 7
-    ius = nx + 9
-    iwa = nx + 11
+    nx, ip, iz, it, iwe, idm, idf, ist, ius, _, iwa, acmd, aone, az, aload, arate = lay
     zeta = np.zeros(nz)
     xnew = np.zeros(nx)
     g = np.zeros(4)
@@ -111,7 +116,7 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                 # the achieved load p0e and the command pce the piece runs with (the force
                 # actuator: the state's load and the command as given); for the dissipative
                 # actuator, the search over pce = s_cur * pc (see ``advance``)
-                p0e = st[2 * n]
+                p0e = st[ip]
                 pce = pc
                 phase = 0
                 s_cur = 1.0
@@ -129,22 +134,22 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                         zeta[j] = st[j]
                     if diss:
                         vr0 = st[ivr]
-                        p0e = st[2 * n]
+                        p0e = st[ip]
                         if phase == 3 or p0e * vr0 > 0.0:
                             p0e = 0.0
                         if phase == 3 or pc * vr0 > 0.0:
                             pce = 0.0
                         else:
                             pce = s_cur * pc
-                        zeta[2 * n] = p0e
-                    zeta[nx] = pce
-                    zeta[nx + 1] = 1.0
-                    zeta[nx + 2] = zp[0]
-                    zeta[nx + 3] = zp[1]
-                    zeta[nx + 4] = fl0
-                    zeta[nx + 5] = fr0
-                    zeta[nx + 6] = rl
-                    zeta[nx + 7] = rrt
+                        zeta[ip] = p0e
+                    zeta[acmd] = pce
+                    zeta[aone] = 1.0
+                    zeta[az] = zp[0]
+                    zeta[az + 1] = zp[1]
+                    zeta[aload] = fl0
+                    zeta[aload + 1] = fr0
+                    zeta[arate] = rl
+                    zeta[arate + 1] = rrt
                     start[0] = status[0]
                     start[1] = status[1]
                     settled = False
@@ -222,7 +227,7 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                         w_try = pce * r4 + (p0e - pce) * r5
                         # admissible: no net positive work over the piece and no push along
                         # the velocity at its end
-                        ok = w_try <= 0.0 and xnew[2 * n] * v1 <= 0.0
+                        ok = w_try <= 0.0 and xnew[ip] * v1 <= 0.0
                         nxt = -1
                         if phase == 0:
                             if ok:
@@ -335,7 +340,7 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                     hist[e, k, 3 + 2 * f] = tf
                 hist[e, k, 6] = g[1] - zp[0]
                 hist[e, k, 7] = g[3] - zp[1]
-                hist[e, k, 8] = st[2 * n]
+                hist[e, k, 8] = st[ip]
                 hist[e, k, 9] = g[1]
                 hist[e, k, 10] = g[3]
                 hist[e, k, 11] = st[iwa]
@@ -397,7 +402,7 @@ def initial_state(model: DamperModel, actuator_load=0.0, n_env: int = 1) -> np.n
     q = np.linalg.solve(Ks, rhs.T).T
     states = np.zeros((n_env, lay.size))
     states[:, :n] = q
-    states[:, 2 * n] = pa
+    states[:, lay.load] = pa
     g = q @ G.T
     if np.any(g[:, 0::2] < 0.0):
         raise ValueError(
@@ -501,6 +506,7 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
         hist,
         bool(dissipative),
         model.n_dof + model.radial_dof,
+        _kernel_layout(model.layout),
     )
     if not msq.max() < sc.beam.length**2:  # also catches NaN
         bad = np.flatnonzero(~np.isfinite(msq).all(1) | (msq > sc.beam.length**2).any(1))
@@ -585,14 +591,13 @@ MEAS = MeasColumns()
 
 
 @numba.njit(cache=True)
-def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc, out, oidx, oscale, ooff, obs):
-    nx = 2 * n + 1
-    iz = nx
-    it = nx + 2
-    ist = nx + 7
+def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc, out, oidx, oscale, ooff, obs,
+             lay):
+    """Fill ``out`` (columns in the order of ``MEAS_FIELDS``) and ``obs``; see ``measure``."""
+    _, ip, iz, it, iwe, idm, idf, ist, _, iref, iwa, _, _, _, _, _ = lay
     for e in range(states.shape[0]):
         st = states[e]
-        p = st[2 * n]
+        p = st[ip]
         out[e, 0] = st[wl] - st[wr] - statics[4] - statics[5] * p
         out[e, 1] = st[n + wl] - st[n + wr]
         out[e, 2] = st[itl] - statics[0] - statics[2] * p
@@ -630,26 +635,27 @@ def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc
                 sq += K[i, j] * st[j]
                 sv += M[i, j] * st[n + j]
             estore += 0.5 * (qi * sq + vi * sv)
-        out[e, 13] = st[nx + 3]
-        out[e, 14] = st[nx + 5]
-        out[e, 15] = st[nx + 6]
-        out[e, 16] = st[nx + 4]
-        out[e, 17] = estore - st[nx + 10]
+        out[e, 13] = st[iwe]
+        out[e, 14] = st[idf]
+        out[e, 15] = st[idf + 1]
+        out[e, 16] = st[idm]
+        out[e, 17] = estore - st[iref]
         out[e, 18] = st[it]
         out[e, 19] = st[itl]
         out[e, 20] = st[itr]
         out[e, 21] = exc[e, 0] / (2.0 * math.pi)
-        out[e, 22] = st[nx + 11]
+        out[e, 22] = st[iwa]
         for k in range(oidx.shape[0]):
             obs[e, k] = out[e, oidx[k]] * oscale[k] + ooff[k]
 
 
 @numba.njit(cache=True)
 def _advance_measure(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc,
-                     msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr):
+                     msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay):
     _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc, msq,
-             np.empty((0, 0, 0)), diss, ivr)
-    _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc, out, oidx, oscale, ooff, obs)
+             np.empty((0, 0, 0)), diss, ivr, lay)
+    _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc, out, oidx, oscale, ooff, obs,
+             lay)
     worst = 0.0
     for e in range(msq.shape[0]):
         for j in range(4):
@@ -674,7 +680,7 @@ def step_and_measure(model: DamperModel, states, command, exc, n_sub: int, msq, 
         model.substep, model.n_dof, model.tip_dofs[0], model.tip_dofs[1], tip_mean, float(mean_rate), n_sub,
         states, command, exc, msq, model.mass, model.stiffness, wl, wr,
         float(model.const_force[model.radial_dof]), statics, meas, *obs_map, obs,
-        bool(dissipative), model.n_dof + model.radial_dof,
+        bool(dissipative), model.n_dof + model.radial_dof, _kernel_layout(model.layout),
     )
     if not worst < sc.beam.length**2:
         raise _divergence(model, "")
@@ -715,6 +721,7 @@ def measure(model: DamperModel, states, statics, excitation, out=None, obs_map=N
         np.asarray(statics, float), excitation, out,
         *(obs_map if obs_map is not None else (_NO_IDX, _NO_F, _NO_F)),
         obs if obs is not None else _NO_OBS,
+        _kernel_layout(model.layout),
     )
     return out
 

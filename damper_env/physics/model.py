@@ -63,6 +63,7 @@ import ctypes
 import functools
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg
@@ -70,66 +71,80 @@ import scipy.linalg
 from .beam import cantilever_matrices
 from .params import GRAVITY, ScenarioParams, check_real
 
-__all__ = ["DamperModel", "build_model", "pair_frequencies", "PairFrequencies", "Layout"]
+__all__ = ["DamperModel", "build_model", "pair_frequencies", "PairFrequencies", "Layout", "Assembly", "assemble",
+           "STATE_TAIL", "AUGMENTED_TAIL"]
+
+
+class StateTail(NamedTuple):
+    """Where each entry of the state vector after (q, v, achieved load) sits, as an offset
+    from ``nx`` = 2n + 1. The one definition of the state layout: ``Layout`` and the
+    kernels of ``core`` (``core._kernel_layout``) read it."""
+
+    z: int = 0  # sliders z_L, z_R, m
+    time: int = 2  # s
+    w_ext: int = 3  # cumulative input work, J
+    d_mat: int = 4  # material dissipation, J
+    d_fric: int = 5  # friction dissipation left, right, J
+    status: int = 7  # face statuses left, right: 0 open, 1 stick, 2 slip+, 3 slip-
+    unsettled: int = 9  # count of substeps whose state combination did not settle
+    stored_ref: int = 10  # stored energy at reset, J
+    w_act: int = 11  # work of the actuator's load since reset, J (part of the input work)
+    size: int = 12  # the state's length is nx + size
+
+
+class AugmentedTail(NamedTuple):
+    """Where each entry of the augmented step vector after the state's first ``nx`` entries
+    sits, as an offset from ``nx``: the inputs that the exact step maps (``phi``) act on."""
+
+    command: int = 0  # actuator command, N
+    one: int = 1  # a constant 1 (centrifugal and gravity loads)
+    z: int = 2  # sliders z_L, z_R at the piece's start, m
+    load: int = 4  # blade loads left, right at the piece's start, N/m
+    rate: int = 6  # their first-order-hold increments, N/(m s)
+    size: int = 8  # the augmented vector's length is nx + size
+
+
+#: the state's tail (``StateTail``) and the augmented vector's (``AugmentedTail``)
+STATE_TAIL = StateTail()
+AUGMENTED_TAIL = AugmentedTail()
 
 
 @dataclass(frozen=True)
 class Layout:
     """Index layout of the float64 state vector of one simulation.
 
-    ``state[0:n]`` q, ``state[n:2n]`` v, ``state[2n]`` achieved actuator load (N), then
-    sliders z_L, z_R (m), time (s), cumulative input work W_ext, material dissipation,
-    friction dissipation left and right (J), the face statuses (0 open, 1 stick,
-    2 slip+, 3 slip-), the count of substeps whose state combination did not settle,
-    the stored energy at reset (J), and the work of the actuator's load since reset (J, part of
-    the input work).
+    ``state[0:n]`` q, ``state[n:2n]`` v, ``state[2n]`` (``load``) achieved actuator load (N),
+    then from ``nx`` = 2n + 1 the entries of ``StateTail``: sliders z_L, z_R (m), time (s),
+    cumulative input work W_ext, material dissipation, friction dissipation left and right
+    (J), the face statuses (0 open, 1 stick, 2 slip+, 3 slip-), the count of substeps whose
+    state combination did not settle, the stored energy at reset (J), and the work of the
+    actuator's load since reset (J, part of the input work). Each ``StateTail`` name is an
+    index attribute (``layout.time``; pairs give their first index), ``size`` the length.
+    ``nz`` is the length of the augmented step vector (``AugmentedTail``).
     """
 
     n: int
 
     @property
-    def nx(self):
+    def nx(self) -> int:
         return 2 * self.n + 1
 
     @property
-    def z(self):
-        return self.nx
+    def load(self) -> int:
+        return 2 * self.n
 
     @property
-    def time(self):
-        return self.nx + 2
+    def nz(self) -> int:
+        return self.nx + AUGMENTED_TAIL.size
 
-    @property
-    def w_ext(self):
-        return self.nx + 3
 
-    @property
-    def d_mat(self):
-        return self.nx + 4
+def _tail_index(name: str, offset: int) -> property:
+    return property(lambda self: self.nx + offset, doc=f"index of ``{name}``: nx + {offset}")
 
-    @property
-    def d_fric(self):
-        return self.nx + 5
 
-    @property
-    def status(self):
-        return self.nx + 7
-
-    @property
-    def unsettled(self):
-        return self.nx + 9
-
-    @property
-    def stored_ref(self):
-        return self.nx + 10
-
-    @property
-    def w_act(self):
-        return self.nx + 11
-
-    @property
-    def size(self):
-        return self.nx + 12
+for _name, _offset in STATE_TAIL._asdict().items():
+    setattr(Layout, _name, _tail_index(_name, _offset))
+del _name, _offset
 
 
 @dataclass(frozen=True, eq=False)
@@ -194,8 +209,24 @@ def _gap_matrix(sc: ScenarioParams, n: int):
     return G, (wl, pl, wr, pr), ud, vd
 
 
-def assemble(sc: ScenarioParams):
-    """Assemble (M, K, C, G, k, F_load, F_const, dofs) of the coupled system."""
+class Assembly(NamedTuple):
+    """The assembled coupled system of ``assemble`` (SI units; read it by name)."""
+
+    mass: np.ndarray  # M, (n, n) kg
+    stiffness: np.ndarray  # K, (n, n) blades only, N/m
+    damping: np.ndarray  # C, (n, n) Kelvin-Voigt, N s/m
+    gap_matrix: np.ndarray  # G, (4, n): (p_L, s_L, p_R, s_R) = G q
+    contact_stiffness: np.ndarray  # (k_n, k_t, k_n, k_t), N/m
+    load_vectors: np.ndarray  # (n, 2) consistent loads of 1 N/m on left / right blade
+    const_force: np.ndarray  # (n,) centrifugal + gravity, N
+    platform_dofs: tuple  # (w_L, psi_L, w_R, psi_R)
+    tangential_dof: int  # u_d, the damper's tangential translation
+    radial_dof: int  # v_d, the damper's radial translation
+    tip_dofs: tuple  # (w of the left tip, w of the right tip)
+
+
+def assemble(sc: ScenarioParams) -> Assembly:
+    """Assemble the mass, stiffness, damping, contact and load arrays of the coupled system."""
     ne = sc.n_elements
     mb, kb, fb = cantilever_matrices(sc.beam, ne)
     nb = 2 * ne
@@ -221,7 +252,8 @@ def assemble(sc: ScenarioParams):
     fc[vd] = sc.centrifugal_load - m_d * GRAVITY * math.cos(ex.gravity_angle)
     fc[ud] = -m_d * GRAVITY * math.sin(ex.gravity_angle)
     tips = (nb - 2, 2 * nb - 2)
-    return M, K, C, G, kc, F, fc, pdofs, ud, vd, tips
+    return Assembly(mass=M, stiffness=K, damping=C, gap_matrix=G, contact_stiffness=kc, load_vectors=F,
+                    const_force=fc, platform_dofs=pdofs, tangential_dof=ud, radial_dof=vd, tip_dofs=tips)
 
 
 def _level_matrices(A: np.ndarray, Q: np.ndarray, tau: float, h: float, levels: int):
@@ -378,16 +410,18 @@ def _build(sc: ScenarioParams, h: float) -> DamperModel:
 
 
 def _build_matrices(sc: ScenarioParams, h: float) -> DamperModel:
-    M, K, C, G, kc, F, fc, pdofs, ud, vd, tips = assemble(sc)
+    asm = assemble(sc)
+    M, K, C, G, kc = asm.mass, asm.stiffness, asm.damping, asm.gap_matrix, asm.contact_stiffness
+    F, fc, vd = asm.load_vectors, asm.const_force, asm.radial_dof
     n = M.shape[0]
     lay = Layout(n)
-    nx = lay.nx
-    nz = nx + 8
+    nx, nz = lay.nx, lay.nz
     Minv = np.linalg.inv(M)
     tau = sc.actuator.time_constant
     mu = sc.damper.friction_coefficient
     cc = 2.0 * sc.damper.contact_damping_ratio * np.sqrt(kc * sc.damper.mass)
-    iP, icmd, ione, iz, iff, irt = 2 * n, nx, nx + 1, nx + 2, nx + 4, nx + 6
+    aug = AUGMENTED_TAIL
+    iP, icmd, ione, iz, iff, irt = lay.load, nx + aug.command, nx + aug.one, nx + aug.z, nx + aug.load, nx + aug.rate
     base = np.zeros((nz, nz))
     base[:n, n : 2 * n] = np.eye(n)
     base[n : 2 * n, :n] = -Minv @ K
@@ -432,8 +466,8 @@ def _build_matrices(sc: ScenarioParams, h: float) -> DamperModel:
         load_vectors=F,
         const_force=fc,
         radial_dof=vd,
-        tip_dofs=tips,
-        platform_dofs=pdofs,
+        tip_dofs=asm.tip_dofs,
+        platform_dofs=asm.platform_dofs,
         phi=phis,
         work_rows=rows,
         dissipation_forms=quads,
@@ -456,7 +490,8 @@ def pair_frequencies(scenario: ScenarioParams | None = None, n_modes: int = 4) -
     blade frequency appears twice.
     """
     sc = scenario if scenario is not None else ScenarioParams()
-    M, K, C, G, kc, *_ = assemble(sc)
+    asm = assemble(sc)
+    M, K, G, kc = asm.mass, asm.stiffness, asm.gap_matrix, asm.contact_stiffness
     n = M.shape[0]
     if isinstance(n_modes, bool) or not isinstance(n_modes, int) or not 1 <= n_modes <= n - 2:
         raise ValueError(f"n_modes={n_modes!r} must be an integer in [1, {n - 2}]")

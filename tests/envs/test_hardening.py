@@ -205,10 +205,10 @@ def _old_first_level(A, Q, tau, h, levels):
 
 def test_shared_exponentials_reproduce_the_old_build_to_round_off():
     sc = ScenarioParams()
-    M, K, C, G, kc, F, fc, pdofs, ud, vd, tips = model_mod.assemble(sc)
+    asm = model_mod.assemble(sc)
+    M, K, C = asm.mass, asm.stiffness, asm.damping
     n = M.shape[0]
-    nx = 2 * n + 1
-    nz = nx + 8
+    nz = model_mod.Layout(n).nz
     rng = np.random.default_rng(0)
     A = np.zeros((nz, nz))
     A[:n, n : 2 * n] = np.eye(n)
@@ -403,7 +403,8 @@ def test_divergence_message_says_what_is_wrong_and_what_to_do():
 # --------------------------------------------------------------------- 13. damping
 def test_material_damping_is_1p8_percent_at_the_23p2_hz_first_mode():
     sc = ScenarioParams()
-    M, K, C, *_ = model_mod.assemble(sc)
+    asm = model_mod.assemble(sc)
+    M, K, C = asm.mass, asm.stiffness, asm.damping
     nb = 2 * sc.n_elements
     Mb, Kb, Cb = M[:nb, :nb], K[:nb, :nb], C[:nb, :nb]
     A = np.block([[np.zeros((nb, nb)), np.eye(nb)], [-np.linalg.solve(Mb, Kb), -np.linalg.solve(Mb, Cb)]])
