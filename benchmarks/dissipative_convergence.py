@@ -25,9 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
-import damper_env.envs.semi_active as sa
+import damper_env.envs.config as config  # make_config reads the substeps there
 from agents.controllers import SynchronousModulation
 from agents.tuning import load_tuned
+from damper_env.envs.semi_active import SemiActiveDamperEnv
 from damper_env.physics import energy_ledger
 
 F = 23.5  # Hz
@@ -38,12 +39,12 @@ SUBSTEPS_MS = (0.5, 0.25, 0.125, 0.0625, 0.03125)
 
 def run(actuation: str, substep: float) -> dict:
     """One run with the core's substep forced to ``substep`` s (1 ms control period)."""
-    saved = sa.SUBSTEP, sa.DISSIPATIVE_SUBSTEP
-    sa.SUBSTEP = sa.DISSIPATIVE_SUBSTEP = substep
+    saved = config.SUBSTEP, config.DISSIPATIVE_SUBSTEP
+    config.SUBSTEP = config.DISSIPATIVE_SUBSTEP = substep
     try:
-        env = sa.SemiActiveDamperEnv(actuation=actuation, excitation_frequency=F)
+        env = SemiActiveDamperEnv(actuation=actuation, excitation_frequency=F)
     finally:
-        sa.SUBSTEP, sa.DISSIPATIVE_SUBSTEP = saved
+        config.SUBSTEP, config.DISSIPATIVE_SUBSTEP = saved
     assert abs(env.sim.model.substep - substep) < 1e-15
     t0 = time.perf_counter()
     obs, info = env.reset(seed=3)
@@ -90,7 +91,7 @@ def main(argv=None):
             print(f"| {actuation} | {h:g} | {r['tip_amplitude_mm']:.3f} | {r['friction_mj_per_cycle']:.1f} | "
                   f"{r['actuator_work_mj_per_cycle']:+.1f} | {r['positive_actuator_increments_j']:.2e} |", flush=True)
     out = {"frequency_hz": F, "run_s": T_RUN, "window_s": WINDOW, "control_period_s": 1e-3,
-           "env_dissipative_substep_ms": sa.DISSIPATIVE_SUBSTEP * 1e3, "rows": rows}
+           "env_dissipative_substep_ms": config.DISSIPATIVE_SUBSTEP * 1e3, "rows": rows}
     Path(args.out).write_text(json.dumps(out, indent=1))
     print(f"wrote {args.out}")
 

@@ -8,23 +8,29 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from ..physics import core
+from ..physics.core import MEAS
 from ..physics.params import check_real
-
-# moved to damper_env.physics.stress; re-exported for existing imports
-from ..physics.stress import STRESS_REF, _stress_pair, root_stress, root_stress_coefficients  # noqa: F401
-from .render import RenderMixin
-from .semi_active import (
-    OBS_BOUND,
-    PLATFORM_REF,
-    TIP_REF,
-    DamperSim,
-    EnvConfig,
-    _obs_space,
-    _reset_options,
-    make_config,
+from ..physics.stress import STRESS_REF, root_dofs, root_stress, root_stress_coefficients  # noqa: F401
+from .actions import action_array, action_for_load
+from .config import TIP_REF, EnvConfig, _reset_options, make_config
+from .cycle import (  # noqa: F401  (cycle_weights moved to cycle; re-exported for existing imports)
+    COL_STRESS,
+    COL_TIME,
+    COL_TIPS,
+    FEATURE_BOUND,
+    N_FEATURES,
+    CycleClock,
+    check_samples,
+    cycle_weights,
+    harmonic_features,
+    play_schedule,
+    sample_rows,
 )
+from .render import RenderMixin
+from .sim import OBS_FREQUENCY, OBS_LOAD, DamperSim, obs_space, split_infos
 
+# root_stress, root_stress_coefficients and STRESS_REF moved to damper_env.physics.stress;
+# re-exported for existing imports
 __all__ = [
     "SemiActiveDamperCycleEnv",
     "root_stress_coefficients",
@@ -40,40 +46,6 @@ CONTROL_PERIOD = 1.0e-3
 HARMONICS_ALLOWED = (1, 2, 3)
 #: lowest accepted excitation frequency, Hz: a decision spans at most 1000 control periods (1 s)
 MIN_FREQUENCY = 1.0
-#: tolerance on the phase, in cycles, below which a 1 ms sample counts as past the wrap
-#: (absorbs the rounding of the warm-up's clock, about 1e-14 cycles)
-_WRAP_TOL = 1.0e-9
-#: bound of the tip and platform harmonic features: |a_h| <= 2 max|x - mean| <= 4 max|x|,
-#: with |x| / TIP_REF and |w_L - w_R| / PLATFORM_REF at most OBS_BOUND (else DivergenceError)
-FEATURE_BOUND = 4.0 * OBS_BOUND
-#: features of one cycle: 1x and 2x cos/sin of both tips, 1x cos/sin of the platform gap
-_N_TIP_FEATURES = 8
-_N_REL_FEATURES = 2
-
-
-# ------------------------------------------------------------------- cycle integration
-def cycle_weights(times: np.ndarray, t_a: float, t_b: float) -> np.ndarray:
-    """Quadrature weights of samples at ``times`` for the integral over [t_a, t_b].
-
-    The integrand is interpolated linearly between samples (trapezoidal rule, the end
-    intervals cut at t_a and t_b), so ``w @ g`` integrates the piecewise-linear ``g``
-    exactly; the weights are non-negative and sum to t_b - t_a. ``times`` must be
-    increasing and cover [t_a, t_b] (t_a and t_b are clipped to the first and last time).
-    """
-    s = np.asarray(times, float)
-    t_a = min(max(t_a, s[0]), s[-1])
-    t_b = min(max(t_b, t_a), s[-1])
-    s0, s1 = s[:-1], s[1:]
-    u = np.clip(t_a, s0, s1)
-    v = np.clip(t_b, s0, s1)
-    length = v - u
-    dt = s1 - s0
-    au = (u - s0) / dt
-    av = (v - s0) / dt
-    w = np.zeros(s.size)
-    w[:-1] += length * (2.0 - au - av) * 0.5
-    w[1:] += length * (au + av) * 0.5
-    return w
 
 
 def _allowed_values(name: str, value, allowed) -> int:
@@ -255,24 +227,24 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         self.frequency_band = self.cfg.frequency_band
         n_act = 1 + 2 * self.harmonics
         self.action_space = spaces.Box(-1.0, 1.0, shape=(n_act,), dtype=np.float32)
-        base = _obs_space(False)  # the 1 ms env's bounds of its load (4) and frequency (7)
-        n_obs = _N_TIP_FEATURES + _N_REL_FEATURES + 1 + n_act + 1
+        base = obs_space(False)  # the 1 ms env's bounds of its load and frequency
+        n_obs = N_FEATURES + 1 + n_act + 1
         low = np.full(n_obs, -FEATURE_BOUND, dtype=np.float32)
         high = np.full(n_obs, FEATURE_BOUND, dtype=np.float32)
-        i_load = _N_TIP_FEATURES + _N_REL_FEATURES
-        low[i_load], high[i_load] = base.low[4], base.high[4]
+        i_load = N_FEATURES
+        low[i_load], high[i_load] = base.low[OBS_LOAD], base.high[OBS_LOAD]
         low[i_load + 1 : i_load + 1 + n_act] = -1.0
         high[i_load + 1 : i_load + 1 + n_act] = 1.0
-        low[-1], high[-1] = base.low[7], base.high[7]
+        low[-1], high[-1] = base.low[OBS_FREQUENCY], base.high[OBS_FREQUENCY]
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self._i_load = i_load
         self._coef = root_stress_coefficients(self.cfg.scenario)
-        self._ne = self.cfg.scenario.n_elements
+        self._root_cols = root_dofs(self.cfg.scenario)
         self._renderer = None
-        self._act1 = np.zeros(1)
         self._prev = np.zeros(n_act)
         self._cycle = 0
         self._k = 0  # 1 ms steps since reset
+        self._clock: CycleClock | None = None
         self._carry = None
         self._obs = np.zeros(n_obs, dtype=np.float32)
         self._mss = np.zeros(2)
@@ -288,13 +260,13 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     def passive_action(self) -> np.ndarray:
         """The action that holds the passive (centrifugal minus gravity) load, zero harmonics."""
         a = np.zeros(self.action_space.shape[0])
-        a[0] = float(np.clip(self.sim.action_for_total_load(self.sim.f_c), -1.0, 1.0))
+        a[0] = float(np.clip(self.sim.passive_action(), -1.0, 1.0))
         return a
 
     def action_for_schedule(self, mean: float, cos=(), sin=()) -> np.ndarray:
         """The action whose schedule is ``mean + sum_k cos[k-1] cos k theta + sin[k-1] sin k theta`` (N)."""
         a = np.zeros(self.action_space.shape[0])
-        a[0] = 2.0 * mean / self.max_load - 1.0
+        a[0] = action_for_load(mean, self.max_load)
         for k, (c, s) in enumerate(zip(cos, sin), start=1):
             a[2 * k - 1] = 2.0 * c / self.max_load
             a[2 * k] = 2.0 * s / self.max_load
@@ -313,135 +285,61 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         phase0 = -math.remainder(2.0 * math.pi * freq * t_warm, 2.0 * math.pi)
         sim = self.sim
         sim.reset_index(0, freq, phase0, start)
-        self._phase = math.remainder(float(sim.exc[0, 2]), 2.0 * math.pi)  # ~1e-13 rad
-        self._cpk = freq * CONTROL_PERIOD  # cycles per 1 ms step
+        phase = math.remainder(float(sim.exc[0, 2]), 2.0 * math.pi)  # ~1e-13 rad
+        self._clock = CycleClock(phase, freq, CONTROL_PERIOD)
         self._cycle = 0
         self._k = 0
         self._prev = self.passive_action()
-        m = sim.meas[0]
-        self._carry = self._sample_row(m, self._stress_now())[None, :]
+        self._carry = sample_rows(sim.meas[:1], sim.states[:1, self._root_cols], self._coef)
         # one cycle under the passive load: the first observation's features
-        self._run_cycle(self._prev, record=False)
-        info = self._info(0.0, 0.0, 0.0)
-        if self.render_mode == "human":
-            self.render()
-        return self._obs.copy(), info
+        self._run_cycle(self._prev)
+        return self._observe(0.0, 0.0, 0.0)
 
     # ------------------------------------------------------------------------- step
     def step(self, action):
-        a = _check_action(action, self.action_space.shape[0])
-        ms = self._run_cycle(a, record=True)
+        n = self.action_space.shape[0]
+        a = action_array(action, n, ((n,), (1, n)),
+                         f"a finite real int/float array of {n} elements, shape ({n},) or (1, {n}); clipped to [-1, 1]")
+        ms = self._run_cycle(a)
         vib = -(ms[0] + ms[1]) / TIP_REF**2
         eff = -self.effort_weight * float(np.sum((a - self._prev) ** 2)) if self.effort_weight else 0.0
         strs = -self.stress_weight * float(self._mss.sum()) / STRESS_REF**2 if self.stress_weight else 0.0
         self._prev = a
         self._fill_prev()
-        info = self._info(vib, eff, strs)
-        if self.render_mode == "human":
-            self.render()
-        return self._obs.copy(), float(vib + eff + strs), False, False, info
+        obs, info = self._observe(vib, eff, strs)
+        return obs, float(vib + eff + strs), False, False, info
 
     # ----------------------------------------------------------------- inner loop
-    # sample row: time, tip L, tip R, rel (scaled), sin, cos, root stress L, R (Pa)
-    @staticmethod
-    def _sample_row(m, stress) -> np.ndarray:
-        return np.array([m[18], m[19], m[20], m[0] / PLATFORM_REF, m[5], m[6], stress[0], stress[1]])
-
-    def _stress_now(self) -> np.ndarray:
-        return root_stress(self.sim.states[:1], self.cfg.scenario, self._coef)[0]
-
-    def _cycle_steps(self) -> int:
-        j = self._cycle
-        end = math.ceil((j + 1 - self._phase / (2 * math.pi)) / self._cpk - _WRAP_TOL)
-        return max(1, end - self._k)
-
-    def _run_cycle(self, a: np.ndarray, record: bool) -> np.ndarray:
+    def _run_cycle(self, a: np.ndarray) -> np.ndarray:
+        """Play decision ``a`` over the next cycle; fill the observation's features and the
+        histories; return the tips' mean squares (m^2)."""
         sim = self.sim
-        n = self._cycle_steps()
-        max_load = sim.max_load
-        h = self.harmonics
-        p0 = 0.5 * (a[0] + 1.0) * max_load
-        cs = 0.5 * max_load * a[1::2]
-        ss = 0.5 * max_load * a[2::2]
-        rows = np.empty((n, 8))
-        loads = np.empty(n)
-        obs4 = np.empty(n)
-        cmds = np.empty(n)
-        fric = np.empty((n, 2))
-        states = np.empty((n, 4))
-        ne = self._ne
-        cols = [0, 1, 2 * ne, 2 * ne + 1]
-        m = sim.meas[0]
-        act = self._act1
-        for i in range(n):
-            s1, c1 = m[5], m[6]
-            load = p0 + cs[0] * c1 + ss[0] * s1
-            if h > 1:
-                ck, sk = c1, s1
-                for k in range(1, h):
-                    ck, sk = ck * c1 - sk * s1, sk * c1 + ck * s1
-                    load += cs[k] * ck + ss[k] * sk
-            load = min(max(load, 0.0), max_load)
-            cmds[i] = load
-            act[0] = 2.0 * load / max_load - 1.0
-            sim.step(act)
-            m = sim.meas[0]
-            rows[i, 0] = m[18]
-            rows[i, 1] = m[19]
-            rows[i, 2] = m[20]
-            rows[i, 3] = m[0] / PLATFORM_REF
-            rows[i, 4] = m[5]
-            rows[i, 5] = m[6]
-            loads[i] = m[4]
-            obs4[i] = sim.obs[0, 4]
-            fric[i] = m[9:11]
-            states[i] = sim.states[0, cols]
-        rows[:, 6:8] = _stress_pair(states[:, 0], states[:, 1], states[:, 2], states[:, 3], self._coef)
+        n = self._clock.steps(self._cycle, self._k)
+        meas, roots, obs_load, cmds = play_schedule(sim, a, n, self._root_cols)
+        rows = sample_rows(meas, roots, self._coef)
         self._k += n
-        # divergence guard: keeps the features within their declared bounds
-        if not (np.abs(rows[:, 1:3]).max() / TIP_REF <= OBS_BOUND and np.abs(rows[:, 3]).max() <= OBS_BOUND):
-            raise core.DivergenceError(
-                "a tip or platform sample is non-finite or beyond the physical range: the simulation diverged"
-            )
+        check_samples(rows)
         # the cycle [t_a, t_b] between two wraps of theta, over the carried and the new samples
         j = self._cycle
-        omega = 2.0 * math.pi * sim.frequency[0]
-        t_a = (2.0 * math.pi * j - self._phase) / omega
-        t_b = (2.0 * math.pi * (j + 1) - self._phase) / omega
+        t_a, t_b = self._clock.window(j)
         allr = np.concatenate([self._carry, rows])
-        w = cycle_weights(allr[:, 0], t_a, t_b)
-        span = float(w.sum())
-        x = allr[:, 1:4]
-        mean = w @ x / span
-        dx = x - mean
-        ms = w @ (dx[:, :2] ** 2) / span
-        sg = allr[:, 6:8]
-        self._mss = w @ ((sg - w @ sg / span) ** 2) / span
-        s1, c1 = allr[:, 4], allr[:, 5]
-        c2, s2 = c1 * c1 - s1 * s1, 2.0 * s1 * c1
-        wd = (2.0 / span) * w[:, None] * dx
         f = self._obs
-        tips = wd[:, :2] / TIP_REF
-        f[0:2] = tips[:, 0] @ c1, tips[:, 0] @ s1
-        f[2:4] = tips[:, 1] @ c1, tips[:, 1] @ s1
-        f[4:6] = tips[:, 0] @ c2, tips[:, 0] @ s2
-        f[6:8] = tips[:, 1] @ c2, tips[:, 1] @ s2
-        f[8:10] = wd[:, 2] @ c1, wd[:, 2] @ s1
+        ms, self._mss = harmonic_features(allr, t_a, t_b, f)
         lo, hi = self.observation_space.low, self.observation_space.high
         il = self._i_load
-        f[il] = np.clip(obs4.mean(), lo[il], hi[il])
-        f[-1] = np.clip(sim.obs[0, 7], lo[-1], hi[-1])
-        np.clip(f[:10], -FEATURE_BOUND, FEATURE_BOUND, out=f[:10])  # float32 rounding at the bound only
+        f[il] = np.clip(obs_load.mean(), lo[il], hi[il])
+        f[-1] = np.clip(sim.obs[0, OBS_FREQUENCY], lo[-1], hi[-1])
+        np.clip(f[:N_FEATURES], -FEATURE_BOUND, FEATURE_BOUND, out=f[:N_FEATURES])  # float32 rounding at the bound only
         self._fill_prev()
         self._carry = allr[-2:].copy()
         self._cycle = j + 1
         self._hist = {
-            "time_history": rows[:, 0].copy(),
-            "tip_history": rows[:, 1:3].copy(),
-            "root_stress_history": rows[:, 6:8].copy(),
-            "radial_load_history": loads,
+            "time_history": rows[:, COL_TIME].copy(),
+            "tip_history": rows[:, COL_TIPS].copy(),
+            "root_stress_history": rows[:, COL_STRESS].copy(),
+            "radial_load_history": meas[:, MEAS.radial_load].copy(),
             "load_command_history": cmds if sim.semi_active else np.full(n, sim.f_c),
-            "friction_force_history": fric,
+            "friction_force_history": meas[:, MEAS.friction].copy(),
         }
         self._ms = ms
         return ms
@@ -450,31 +348,15 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         il = self._i_load
         self._obs[il + 1 : il + 1 + self._prev.size] = self._prev
 
-    def _info(self, vib: float, eff: float, strs: float) -> dict:
-        info = self.sim.info(0, {"reward_vibration": float(vib), "reward_effort": float(eff),
-                                 "reward_stress": float(strs)})
+    def _observe(self, vib: float, eff: float, strs: float):
+        """(observation, info) at the end of the cycle just run; draws a human frame."""
+        info = split_infos(self.sim.infos(reward_vibration=vib, reward_effort=eff, reward_stress=strs), 1)[0]
         del info["tip_amplitude_sq"]
         info["mean_square_tip"] = np.asarray(self._ms, float).copy()
         info["mean_square_root_stress"] = np.asarray(self._mss, float).copy()
         info["cycle_steps"] = int(self._hist["time_history"].size)
         info["cycle"] = int(self._cycle - 1)
         info.update(self._hist)
-        return info
-
-    # ----------------------------------------------------------------------- render
-
-
-def _check_action(action, n: int) -> np.ndarray:
-    """The action as a clipped float64 (n,) array; ``TypeError``/``ValueError`` naming it."""
-    allowed = f"a finite real int/float array of {n} elements, shape ({n},) or (1, {n}); clipped to [-1, 1]"
-    if isinstance(action, (str, bytes, dict)) or action is None:
-        raise TypeError(f"action={action!r} is a {type(action).__name__}; allowed: {allowed}")
-    a = action if isinstance(action, np.ndarray) else np.asarray(action)
-    if a.dtype.kind not in "fiu":
-        raise TypeError(f"action={action!r} has dtype {a.dtype}; allowed: {allowed}")
-    if a.size != n or a.ndim > 2 or (a.ndim == 2 and a.shape[0] != 1):
-        raise ValueError(f"action has shape {a.shape}; allowed: {allowed}")
-    a = a.reshape(n).astype(np.float64)
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"action={a.tolist()} is not finite (NaN or inf); allowed: {allowed}")
-    return np.clip(a, -1.0, 1.0)
+        if self.render_mode == "human":
+            self.render()
+        return self._obs.copy(), info

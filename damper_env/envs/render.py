@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["draw_frame", "HumanViewer", "RenderMixin"]
+__all__ = ["draw_frame", "draw_frames", "HumanViewer", "RenderMixin"]
 
 WIDTH, HEIGHT, DPI = 480, 360, 80
 #: deflection exaggeration: a 5 mm tip amplitude is drawn as 0.15 m
@@ -63,6 +63,11 @@ def draw_frame(sim, i: int) -> np.ndarray:
     fig.canvas.draw()
     buf = np.asarray(fig.canvas.buffer_rgba())
     return np.ascontiguousarray(buf[:, :, :3])
+
+
+def draw_frames(sim, indices) -> list[np.ndarray]:
+    """``draw_frame`` of each env in ``indices``."""
+    return [draw_frame(sim, i) for i in indices]
 
 
 class HumanViewer:

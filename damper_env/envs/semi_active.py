@@ -1,485 +1,40 @@
-"""Gymnasium env: semi-active (or passive) underplatform damper on a blade pair."""
+"""Gymnasium env: semi-active (or passive) underplatform damper on a blade pair, one decision per 1 ms."""
 
 from __future__ import annotations
 
-import dataclasses
-import math
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from ..physics import core
-from ..physics.model import DamperModel, build_model, pair_frequencies
-from ..physics.params import GRAVITY, ScenarioParams, check_real
+from ..physics.model import DamperModel
+from .actions import scalar_action
+from .config import (  # noqa: F401  (moved to config; re-exported for existing imports)
+    DISSIPATIVE_SUBSTEP,
+    FREQ_BOUND,
+    MAX_ELEMENTS,
+    MIN_CONTROL_PERIOD,
+    OBS_BOUND,
+    OMEGA_REF,
+    PLATFORM_REF,
+    SUBSTEP,
+    TIP_MEAN_TIME,
+    TIP_REF,
+    EnvConfig,
+    _reset_options,
+    check_bool,
+    draw_frequency,
+    frequency_range,
+    load_range,
+    make_config,
+    max_excitation_amplitude,
+    resonance_window,
+)
 from .render import RenderMixin
+from .sim import DamperSim, obs_space, split_infos  # noqa: F401  (DamperSim moved to sim; re-exported)
 
 __all__ = ["SemiActiveDamperEnv", "EnvConfig", "make_config", "TIP_REF", "PLATFORM_REF"]
-
-#: reference tip amplitude for the reward and observation scaling, m
-TIP_REF = 2.0e-3
-#: reference platform relative displacement for the observation scaling, m
-PLATFORM_REF = 1.0e-4
-#: reference angular frequency for velocity scaling, rad/s (25 Hz)
-OMEGA_REF = 2.0 * math.pi * 25.0
-#: default substep of the physics core, s
-SUBSTEP = 5.0e-4
-#: substep of the core in ``actuation="dissipative"``, s. The clipped load runs through the
-#: 0.3 ms actuator lag piece by piece, so its dynamics depend on the substep until a piece is
-#: well below the lag, and converge there (``benchmarks/dissipative_convergence.py``, tuned
-#: synchronous law at 23.5 Hz, 1 ms control: tip 3.591 mm at a 0.5 ms substep, 3.512 /
-#: 3.520 / 3.516 / 3.515 mm at 0.25 / 0.125 / 0.0625 / 0.03125 ms; friction 175 mJ per cycle
-#: at 0.5 ms, 285-289 mJ below). This mode runs at 0.125 ms, 4x the force actuator's substeps
-#: (which are converged at 0.5 ms: 2.396-2.397 mm over the same substeps); with its clipping
-#: search the mode is about 15x slower.
-DISSIPATIVE_SUBSTEP = 1.25e-4
-#: time constant of the running mean of each tip that the reward's vibration measure is
-#: taken about, s (see ``SemiActiveDamperEnv``, Rewards)
-TIP_MEAN_TIME = 0.2
-
-_PHYSICS_GROUPS = ("beam", "damper", "excitation", "actuator")
-
-
-@dataclasses.dataclass(frozen=True)
-class EnvConfig:
-    """Validated, immutable configuration shared by the single and the vector env."""
-
-    scenario: ScenarioParams
-    actuation: str
-    excitation_frequency: float | None
-    control_period: float
-    substeps: int
-    start: str
-    warmup: float
-    privileged: bool
-    effort_weight: float
-    resonance_fraction: float = 0.0
-    resonance_window: tuple[float, float] | None = None
-    feedforward: tuple[float, float, float] | None = None  # (mean N, amplitude N, phase rad)
-    substep: float = SUBSTEP  # s, the core's step: control_period / substeps
-
-    @property
-    def frequency_band(self) -> tuple[float, float]:
-        return self.scenario.band
-
-
-def _apply_overrides(sc: ScenarioParams, physics: dict | None) -> ScenarioParams:
-    """Apply ``{"damper": {"friction_coefficient": 0.5}, "material_loss": 1e-4, ...}``."""
-    if physics is None:
-        return sc
-    if not isinstance(physics, dict):
-        raise TypeError(f"physics must be a dict of overrides, got {type(physics).__name__}")
-    top = {}
-    for key, val in physics.items():
-        if key in _PHYSICS_GROUPS:
-            group = getattr(sc, key)
-            if not isinstance(val, dict):
-                raise TypeError(f"physics[{key!r}] must be a dict, got {type(val).__name__}")
-            names = {f.name for f in dataclasses.fields(group)}
-            for k in val:
-                if k not in names:
-                    raise TypeError(f"unknown physics parameter {key}.{k}; known: {sorted(names)}")
-            if key == "damper" and "mass" in val:
-                raise TypeError(
-                    f"physics['damper']['mass']={val['mass']!r} is not an override: set the mass with damper_mass"
-                )
-            top[key] = dataclasses.replace(group, **val)
-        elif key in ("material_loss", "band"):
-            top[key] = val
-        else:
-            raise TypeError(
-                f"unknown physics override {key!r}; known: {list(_PHYSICS_GROUPS) + ['material_loss', 'band']}"
-            )
-    return dataclasses.replace(sc, **top)
-
-
-#: largest element count per blade (build time: see SemiActiveDamperEnv, Arguments)
-MAX_ELEMENTS = 60
-#: shortest control period, s: 20 kHz, 10 x finer than the substep and 6 x finer than the
-#: actuator's 0.3 ms lag, beyond which a shorter period changes nothing a controller can use
-MIN_CONTROL_PERIOD = 5.0e-5
-#: most substeps a reset's warm-up may take (60 s at the shortest control period)
-MAX_WARMUP_SUBSTEPS = 1_200_000
-#: static tip deflection, as a fraction of the blade length, of the largest accepted
-#: excitation (see ``max_excitation_amplitude``)
-MAX_STATIC_DEFLECTION = 1.0 / 250.0
-
-
-def check_bool(name: str, value) -> bool:
-    """Return ``value`` as a bool if it is a Python or numpy bool; else raise ``TypeError``.
-
-    Strings such as ``"False"`` are refused: ``bool("False")`` is True.
-    """
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    raise TypeError(f"{name}={value!r} must be a bool (True or False), got {type(value).__name__}")
-
-
-def max_excitation_amplitude(sc: ScenarioParams) -> float:
-    """Largest accepted ``excitation_amplitude`` (N/m) for the scenario's blade.
-
-    The uniform load q whose static tip deflection q L^4 / (8 E I) is ``MAX_STATIC_DEFLECTION``
-    (L / 250) of the blade length: 2.6 kN/m by default, 22 x the default 120 N/m. At
-    resonance with the damper released the tip amplitude is about 28 x the static deflection
-    (material damping 1.8 %), i.e. 11 % of the blade length at this load. Beyond that the
-    linear (small-deflection) beam model means nothing, and around 3e4 N/m the computed tip
-    moves more than the blade length (a ``DivergenceError``).
-    """
-    b = sc.beam
-    return MAX_STATIC_DEFLECTION * b.length * 8.0 * b.youngs_modulus * b.second_moment / b.length**4
-
-
-def frequency_range(band: tuple[float, float]) -> tuple[float, float]:
-    """(low, high) of the accepted excitation frequencies, Hz, as ``check_real`` bounds (low open).
-
-    The scaled frequency obs[7] = (2 f - lo - hi) / (hi - lo) must stay within +-``FREQ_BOUND``:
-    f within the band's centre +- FREQ_BOUND half-widths, and above 0 (for the default
-    22-29 Hz band: (0, 200.5] Hz).
-    """
-    lo, hi = band
-    c, w = 0.5 * (lo + hi), 0.5 * (hi - lo)
-    return max(0.0, c - FREQ_BOUND * w), c + FREQ_BOUND * w
-
-
-def load_range(sc: ScenarioParams) -> tuple[float, float]:
-    """Range (N) of the total radial load on the damper that the config can produce.
-
-    The actuator commands a total load in [0, max_load]; the achieved load follows through a
-    first-order lag from the passive load m Omega^2 R - m g cos(gravity_angle) at reset, so it
-    stays in [min(0, passive), max(max_load, passive)] (``make_config`` requires passive > 0,
-    so the low end is 0). A damper heavier than max_load / (Omega^2 R) (0.6 kg by default)
-    has a passive load above max_load. obs[4] maps this range to [-1, 1] (for the default
-    scenario and any damper up to 0.6 kg: 2 P / max_load - 1).
-    """
-    passive = sc.centrifugal_load - sc.damper.mass * GRAVITY * math.cos(sc.excitation.gravity_angle)
-    return min(0.0, passive), max(sc.actuator.max_load, passive)
-
-
-def make_config(
-    damper_mass: float = 0.2,
-    excitation_frequency: float | None = None,
-    excitation_amplitude: float | None = None,
-    actuation: str = "semi-active",
-    n_elements: int = 6,
-    control_period: float = 1.0e-3,
-    start: str = "settled",
-    warmup: float = 2.0,
-    privileged: bool = False,
-    effort_weight: float = 0.0,
-    resonance_fraction: float = 0.0,
-    feedforward: dict | None = None,
-    physics: dict | None = None,
-) -> EnvConfig:
-    """Validate the env arguments (see ``SemiActiveDamperEnv``) and build the config."""
-    if not isinstance(actuation, str) or actuation not in ("semi-active", "dissipative", "passive"):
-        raise ValueError(f"actuation={actuation!r} must be 'semi-active', 'dissipative' or 'passive'")
-    if not isinstance(start, str) or start not in ("settled", "rest"):
-        raise ValueError(f"start={start!r} must be 'settled' or 'rest'")
-    privileged = check_bool("privileged", privileged)
-    sc = _apply_overrides(ScenarioParams(), physics)
-    mass = check_real("damper_mass", damper_mass, 0.0, 10.0)
-    step = sc.element_step() or MAX_ELEMENTS + 1
-    allowed = list(range(step, MAX_ELEMENTS + 1, step))
-    if (isinstance(n_elements, (bool, np.bool_)) or not isinstance(n_elements, (int, np.integer))
-            or n_elements not in allowed):
-        raise ValueError(
-            f"n_elements={n_elements!r} must be a multiple of {step} up to {MAX_ELEMENTS}, one of {allowed}: "
-            f"the platform at {sc.damper.platform_position:g} m of the {sc.beam.length:g} m blade must sit "
-            "on a mesh node"
-        )
-    exc = sc.excitation
-    if excitation_amplitude is not None:
-        if "amplitude" in ((physics or {}).get("excitation") or {}):
-            raise ValueError(
-                f"excitation_amplitude={excitation_amplitude!r} and physics['excitation']['amplitude'] are "
-                "both given; give one"
-            )
-        exc = dataclasses.replace(exc, amplitude=check_real(
-            "excitation_amplitude", excitation_amplitude, 0.0, max_excitation_amplitude(sc), low_open=False))
-    sc = dataclasses.replace(
-        sc,
-        damper=dataclasses.replace(sc.damper, mass=mass),
-        excitation=exc,
-        n_elements=int(n_elements),
-    )
-    p_rest = sc.centrifugal_load - sc.damper.mass * GRAVITY * math.cos(sc.excitation.gravity_angle)
-    if not p_rest > 0.0:
-        raise ValueError(
-            f"the passive radial load m Omega^2 R - m g cos(gravity_angle) = {p_rest:.4g} N (rotor_speed="
-            f"{sc.excitation.rotor_speed!r} rad/s, gravity_angle={sc.excitation.gravity_angle!r} rad) must be > 0: "
-            "the damper must be pressed against the platforms at rest; raise physics['excitation']['rotor_speed']"
-        )
-    # also an amplitude given through physics={"excitation": {"amplitude": ...}}
-    check_real("excitation_amplitude", sc.excitation.amplitude, 0.0, max_excitation_amplitude(sc), low_open=False)
-    lo, hi = sc.band
-    if excitation_frequency is not None:
-        excitation_frequency = check_real("excitation_frequency", excitation_frequency, *frequency_range(sc.band))
-    dt = check_real("control_period", control_period, MIN_CONTROL_PERIOD, 0.02, low_open=False)
-    sub = dt / SUBSTEP
-    n_sub = max(1, int(round(sub)))
-    if abs(n_sub * SUBSTEP - dt) > 1e-12 * max(1.0, dt) and dt > SUBSTEP:
-        raise ValueError(
-            f"control_period={control_period!r} must be a multiple of the {SUBSTEP} s substep "
-            f"(or shorter than it, down to {MIN_CONTROL_PERIOD} s)"
-        )
-    warm = check_real("warmup", warmup, 0.0, 60.0, low_open=False)
-    sub_len = DISSIPATIVE_SUBSTEP if actuation == "dissipative" else SUBSTEP
-    n_sub = max(1, int(round(dt / sub_len)))
-    n_warm = warm / min(sub_len, dt)
-    if n_warm > MAX_WARMUP_SUBSTEPS:  # cannot happen within the bounds above; a guard against a hang
-        raise ValueError(
-            f"warmup={warmup!r} s at control_period={control_period!r} s needs {n_warm:.3g} substeps; "
-            f"allowed at most {MAX_WARMUP_SUBSTEPS}"
-        )
-    ew = check_real("effort_weight", effort_weight, 0.0, None, low_open=False)
-    rf = check_real("resonance_fraction", resonance_fraction, 0.0, 1.0, low_open=False)
-    window = resonance_window(sc) if rf > 0.0 else None
-    ff = _check_feedforward(feedforward, sc.actuator.max_load, actuation)
-    return EnvConfig(
-        scenario=sc,
-        actuation=actuation,
-        excitation_frequency=excitation_frequency,
-        control_period=dt,
-        substeps=n_sub,
-        start=start,
-        warmup=warm,
-        privileged=privileged,
-        effort_weight=ew,
-        resonance_fraction=rf,
-        resonance_window=window,
-        feedforward=ff,
-        substep=dt / n_sub,
-    )
-
-
-def _check_feedforward(ff, max_load: float, actuation: str):
-    """Validate ``feedforward={"mean": N, "amplitude": N, "phase": rad}``; return a tuple or None."""
-    if ff is None:
-        return None
-    keys = ("mean", "amplitude", "phase")
-    if not isinstance(ff, dict) or set(ff) != set(keys):
-        raise ValueError(f"feedforward={ff!r} must be None or a dict with exactly the keys {list(keys)}")
-    if actuation != "semi-active":
-        raise ValueError(f"feedforward={ff!r} needs actuation='semi-active', got {actuation!r}")
-    mean = check_real("feedforward.mean", ff["mean"], 0.0, max_load, low_open=False)
-    amp = check_real("feedforward.amplitude", ff["amplitude"], 0.0, max_load, low_open=False)
-    phase = check_real("feedforward.phase", ff["phase"], -100.0, 100.0)
-    return (mean, amp, phase)
-
-
-#: half-width added on each side of the first-pair resonance interval, Hz
-RESONANCE_MARGIN = 0.5
-
-
-def resonance_window(scenario: ScenarioParams) -> tuple[float, float]:
-    """Frequencies (Hz) where the first blade-pair resonance lies, for any damper load.
-
-    A friction damper's first resonance moves between the pair's frequency with the
-    damper removed (``free``, zero load) and with it stuck (``stuck``, large load), so
-    its peak lies in [f_free, f_stuck], widened by ``RESONANCE_MARGIN`` on each side
-    and clipped to the band. Default scenario: [22.75, 24.25] Hz.
-    """
-    pf = pair_frequencies(scenario, n_modes=1)
-    lo, hi = scenario.band
-    a = min(pf.free[0], pf.stuck[0]) - RESONANCE_MARGIN
-    b = max(pf.free[0], pf.stuck[0]) + RESONANCE_MARGIN
-    a, b = max(a, lo), min(b, hi)
-    if not a < b:
-        raise ValueError(
-            f"resonance_fraction > 0 needs the first-pair resonance [{a:.3g}, {b:.3g}] Hz inside band={scenario.band}"
-        )
-    return float(a), float(b)
-
-
-class DamperSim:
-    """Batched simulation state and measurement logic shared by the envs (no RNG)."""
-
-    def __init__(self, cfg: EnvConfig, n_env: int):
-        self.cfg = cfg
-        self.n_env = n_env
-        self.model: DamperModel = build_model(cfg.scenario, cfg.substep)
-        sc = cfg.scenario
-        self.f_c = float(self.model.const_force[self.model.radial_dof])  # N, outward
-        self.max_load = sc.actuator.max_load
-        # the action sets the load in both actuated modes; "dissipative" clips it in the core
-        self.semi_active = cfg.actuation in ("semi-active", "dissipative")
-        self.dissipative = cfg.actuation == "dissipative"
-        if cfg.feedforward is not None:  # (N0, A cos phi, A sin phi), N
-            mean, amp, phase = cfg.feedforward
-            self._ff = (mean, amp * math.cos(phase), amp * math.sin(phase))
-        self.states = np.zeros((n_env, self.model.layout.size))
-        self.command = np.zeros(n_env)  # actuator command, N
-        self.msq = np.zeros((n_env, 4))
-        self.frequency = np.full(n_env, sc.excitation.frequency)
-        self.exc = core.excitation_array(self.frequency, sc.excitation.amplitude, 0.0, sc.excitation.interblade_phase, n_env)
-        self.last_action = np.zeros(n_env)
-        # static tips / platforms under the base load and per newton of actuator load
-        s0 = core.initial_state(self.model, 0.0, 1)[0]
-        s1 = core.initial_state(self.model, 1000.0, 1)[0]
-        tl, tr = self.model.tip_dofs
-        wl, _, wr, _ = self.model.platform_dofs
-        self.statics = np.array([
-            s0[tl], s0[tr], (s1[tl] - s0[tl]) / 1000.0, (s1[tr] - s0[tr]) / 1000.0,
-            s0[wl] - s0[wr], ((s1[wl] - s1[wr]) - (s0[wl] - s0[wr])) / 1000.0,
-        ])
-        # running mean of each absolute tip (the reward's reference), m; see TIP_MEAN_TIME
-        self.tip_mean = np.zeros((n_env, 2))
-        self.mean_rate = core.mean_rate_for(TIP_MEAN_TIME, self.model.substep)
-        self.meas = np.zeros((n_env, len(core.MEAS_FIELDS)))
-        mu = sc.damper.friction_coefficient
-        # observation = meas[:, idx] * scale + offset
-        lo, hi = cfg.frequency_band
-        # the load range the config can produce maps to [-1, 1] (default: 2 P / max_load - 1)
-        p_lo, p_hi = load_range(sc)
-        idx = [0, 1, 2, 3, 4, 5, 6, 21]
-        scale = [1 / PLATFORM_REF, 1 / (PLATFORM_REF * OMEGA_REF), 1 / TIP_REF, 1 / TIP_REF, 2 / (p_hi - p_lo), 1, 1,
-                 2 / (hi - lo)]
-        off = [0, 0, 0, 0, -1 - 2 * p_lo / (p_hi - p_lo), 0, 0, -(hi + lo) / (hi - lo)]
-        if cfg.privileged:
-            idx += [7, 8, 9, 10, 11, 12]
-            scale += [1 / p_hi] * 2 + [1 / (mu * p_hi)] * 2 + [1 / 3] * 2
-            off += [0] * 6
-        self._obs_map = (np.array(idx, dtype=np.int64), np.array(scale, float), np.array(off, float))
-        self.obs = np.zeros((n_env, len(idx)), dtype=np.float32)
-
-    # -- actuation ---------------------------------------------------------------
-    def command_from_action(self, action: np.ndarray) -> np.ndarray:
-        """Actuator command (N) for actions in [-1, 1]: total radial load (a+1)/2 * max_load.
-
-        With a ``feedforward`` (N0, A, phi) the total load is instead
-        N0 + A cos(theta + phi) + a max_load / 2, saturated to [0, max_load], with theta the
-        excitation phase of the current observation.
-        """
-        if not self.semi_active:
-            return np.zeros(action.shape[0])
-        if self.cfg.feedforward is None:
-            return 0.5 * (action + 1.0) * self.max_load - self.f_c
-        mean, ac, as_ = self._ff
-        cos_t, sin_t = self.obs[:, 6].astype(np.float64), self.obs[:, 5].astype(np.float64)
-        total = mean + ac * cos_t - as_ * sin_t + 0.5 * action * self.max_load
-        return np.clip(total, 0.0, self.max_load) - self.f_c
-
-    def action_for_total_load(self, total):
-        """Inverse map: the constant action whose commanded total radial load is ``total`` N."""
-        return 2.0 * np.asarray(total, float) / self.max_load - 1.0
-
-    # -- reset / step -------------------------------------------------------------
-    def reset_index(self, i: int, frequency: float, phase0: float, start: str):
-        """Reset env ``i`` to rest (or settled under the passive load) at ``frequency`` Hz."""
-        sc = self.cfg.scenario
-        self.frequency[i] = frequency
-        self.exc[i] = core.excitation_array(frequency, sc.excitation.amplitude, phase0, sc.excitation.interblade_phase, 1)[0]
-        self.states[i] = core.initial_state(self.model, 0.0, 1)[0]
-        self.command[i] = 0.0
-        self.msq[i] = 0.0
-        self.tip_mean[i] = self.statics[:2]
-        passive_action = self.action_for_total_load(self.f_c) if self.cfg.feedforward is None else 0.0
-        self.last_action[i] = passive_action if self.semi_active else 0.0
-        if start == "settled" and self.cfg.warmup > 0:
-            n = int(round(self.cfg.warmup / self.model.substep))
-            row = self.states[i : i + 1]
-            core.advance(self.model, row, 0.0, self.exc[i : i + 1], n, tip_mean=self.tip_mean[i : i + 1],
-                         mean_rate=self.mean_rate)
-            self.states[i] = row[0]
-        lay = self.model.layout
-        # the episode's clock, energy and counters start here
-        t_warm = self.states[i, lay.time]
-        self.exc[i, 2] += 2 * np.pi * frequency * t_warm
-        self.exc[i, 3] += 2 * np.pi * frequency * t_warm
-        self.states[i, lay.time] = 0.0
-        self.states[i, lay.w_ext : lay.d_fric + 2] = 0.0
-        self.states[i, lay.w_act] = 0.0
-        self.states[i, lay.unsettled] = 0.0
-        self.states[i, lay.stored_ref] = core._stored_energy(self.model, self.states[i : i + 1])[0]
-        core.measure(self.model, self.states, self.statics, self.exc, self.meas, self._obs_map, self.obs)
-
-    def step(self, actions: np.ndarray) -> np.ndarray:
-        """Advance all envs one control period; return the tip measures (n, 4), m^2.
-
-        Columns: mean over the substeps of x_L^2, x_R^2, A_L^2, A_R^2 with x the absolute
-        tip displacement about its running mean (``TIP_MEAN_TIME``) and the squared
-        instantaneous amplitude A^2 = x^2 + (tip velocity / omega)^2.
-        """
-        if self.semi_active:
-            self.command = self.command_from_action(actions)
-        core.step_and_measure(self.model, self.states, self.command, self.exc, self.cfg.substeps, self.msq,
-                              self.tip_mean, self.mean_rate, self.statics, self.meas, self._obs_map, self.obs,
-                              self.dissipative)
-        return self.msq
-
-    # -- measurements ---------------------------------------------------------------
-    def total_load(self) -> np.ndarray:
-        """Total radial load on the damper: centrifugal + gravity + achieved actuator load, N."""
-        return self.meas[:, 4].copy()
-
-    def dynamic_tip(self) -> np.ndarray:
-        """Tip displacement about the static position under the current load, m, (n, 2)."""
-        return self.meas[:, 2:4].copy()
-
-    def observation(self) -> np.ndarray:
-        """Current observations (n, n_obs) float32 (a copy)."""
-        out = self.obs
-        if not (np.abs(out[:, :4]).max() <= OBS_BOUND):  # also catches NaN
-            raise core.DivergenceError(
-                "observation is non-finite or beyond the physical range: the simulation diverged"
-            )
-        return out.copy()
-
-    def info(self, i: int, reward_terms: dict) -> dict:
-        m = self.meas[i]
-        return {
-            "time": float(m[18]),
-            "tip_displacement": m[19:21].copy(),
-            "tip_dynamic": m[2:4].copy(),
-            "normal_force": m[7:9].copy(),
-            "friction_force": m[9:11].copy(),
-            "radial_load": float(m[4]),
-            "actuator_command": float(self.command[i] + self.f_c),
-            "excitation_frequency": float(self.frequency[i]),
-            "actuator_work": float(m[22]),
-            "mean_square_tip": self.msq[i, :2].copy(),
-            "tip_amplitude_sq": self.msq[i, 2:].copy(),
-            "energy": {
-                "input": float(m[13]),
-                "friction": m[14:16].copy(),
-                "material": float(m[16]),
-                "stored": float(m[17]),
-            },
-            **reward_terms,
-        }
-
-    def rewards(self, msq: np.ndarray, actions: np.ndarray):
-        """(reward (n,), vibration term (n,), effort term (n,))."""
-        vib = msq[:, 2:].sum(axis=1) * (-0.5 / TIP_REF**2)
-        if self.cfg.effort_weight == 0.0:
-            return vib, vib, np.zeros_like(vib)
-        eff = -self.cfg.effort_weight * (actions - self.last_action) ** 2
-        return vib + eff, vib, eff
-
-
-#: bound of the scaled vibration signals; a state beyond it is reported as a divergence
-OBS_BOUND = 1.0e4
-#: bound of the scaled excitation frequency (band mapped to [-1, 1])
-FREQ_BOUND = 50.0
-
-
-def _obs_space(privileged: bool) -> spaces.Box:
-    n = 8 + (6 if privileged else 0)
-    low = np.full(n, -OBS_BOUND, dtype=np.float32)
-    high = np.full(n, OBS_BOUND, dtype=np.float32)
-    low[4:7] = -1.0
-    high[4:7] = 1.0
-    low[7] = -FREQ_BOUND
-    high[7] = FREQ_BOUND
-    if privileged:
-        # normal forces too: N = k_n p + c_n dp/dt of a face closed over a substep can end it
-        # slightly below 0 (the face opens in the next one)
-        low[8:] = -2.0
-        high[8:] = 2.0
-        low[12:] = 0.0
-        high[12:] = 1.0
-    return spaces.Box(low, high, dtype=np.float32)
 
 
 class SemiActiveDamperEnv(RenderMixin, gym.Env):
@@ -657,7 +212,7 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
         self.render_mode = render_mode
         self.sim = DamperSim(self.cfg, 1)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
-        self.observation_space = _obs_space(self.cfg.privileged)
+        self.observation_space = obs_space(self.cfg.privileged)
         self.frequency_band = self.cfg.frequency_band
         self._renderer = None
         self._a = np.zeros(1)
@@ -668,113 +223,30 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
 
     def passive_action(self) -> np.ndarray:
         """The constant action that holds the damper's own (centrifugal minus gravity) load."""
-        return np.array([self.sim.action_for_total_load(self.sim.f_c)], dtype=np.float32)
+        return np.array([self.sim.passive_action()], dtype=np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         freq, start = _reset_options(self.cfg, options, self.np_random)
         phase0 = float(self.np_random.uniform(0.0, 2 * np.pi))
         self.sim.reset_index(0, freq, phase0, start)
-        obs = self.sim.observation()[0]
-        info = self.sim.info(0, {"reward_vibration": 0.0, "reward_effort": 0.0})
-        if self.render_mode == "human":
-            self.render()
-        return obs, info
+        return self._observe(self.sim.reset_infos())
 
     def step(self, action):
-        self._a[0] = min(1.0, max(-1.0, _scalar_action(action)))
+        self._a[0] = min(1.0, max(-1.0, scalar_action(action)))
         sim = self.sim
         msq = sim.step(self._a)
         vib = -0.5 * (msq[0, 2] + msq[0, 3]) / TIP_REF**2
         eff = -sim.cfg.effort_weight * (self._a[0] - sim.last_action[0]) ** 2
         reward = vib + eff
         sim.last_action[0] = self._a[0]
-        obs = sim.observation()[0]
-        info = sim.info(0, {"reward_vibration": float(vib), "reward_effort": float(eff)})
-        if self.render_mode == "human":
-            self.render()
+        obs, info = self._observe(sim.infos(msq, reward_vibration=vib, reward_effort=eff))
         return obs, float(reward), False, False, info
 
-
-
-_ACTION_ALLOWED = ("a finite real number (Python or numpy int/float) or a real int/float array with "
-                   "one element, any shape ((), (1,), (1, 1), ...); values outside [-1, 1] are clipped")
-
-
-def _scalar_action(action) -> float:
-    """The single env's action as a finite float, or ``TypeError``/``ValueError`` naming it.
-
-    Accepted: a real number or a real (int or float dtype) array of size 1. Refused: strings,
-    bools (a bool is not a load command), complex numbers, dicts, other objects, NaN and inf.
-    """
-    if isinstance(action, np.ndarray):
-        if action.size != 1 or action.dtype.kind not in "fiu":
-            if action.dtype.kind not in "fiu":
-                raise TypeError(f"action={action!r} has dtype {action.dtype}; allowed: {_ACTION_ALLOWED}")
-            raise ValueError(f"action={action!r} has shape {action.shape}; allowed: {_ACTION_ALLOWED}")
-        a = float(action.item())
-    elif isinstance(action, (float, int, np.floating, np.integer)) and not isinstance(action, (bool, np.bool_)):
-        a = float(action)
-    elif isinstance(action, (list, tuple)):
-        return _scalar_action(np.asarray(action))
-    else:
-        raise TypeError(f"action={action!r} is a {type(action).__name__}; allowed: {_ACTION_ALLOWED}")
-    if not math.isfinite(a):
-        raise ValueError(f"action={action!r} is not finite; allowed: {_ACTION_ALLOWED}")
-    return a
-
-
-def _check_action(action, n: int) -> np.ndarray:
-    """A batch of ``n`` actions as a clipped float64 (n,) array; errors name ``action``.
-
-    Accepted: a real (int or float dtype) array (or nested list) of n elements, shape (n,) or
-    (n, 1). Refused like the single env's: strings, bools, complex, objects, NaN and inf.
-    """
-    a = action if isinstance(action, np.ndarray) else np.asarray(action)
-    allowed = f"a finite real int/float array of shape ({n}, 1) or ({n},), clipped to [-1, 1]"
-    if a.dtype.kind not in "fiu":
-        raise TypeError(f"action={action!r} has dtype {a.dtype}; allowed: {allowed}")
-    if a.size != n:
-        raise ValueError(f"action has shape {a.shape}; allowed: {allowed}")
-    a = a.reshape(n, -1)
-    if a.shape[1] != 1:
-        raise ValueError(f"action has shape {np.shape(action)}; allowed: {allowed}")
-    a = a[:, 0].astype(np.float64)
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"action={a.tolist()} is not finite (NaN or inf); allowed: {allowed}")
-    return np.clip(a, -1.0, 1.0)
-
-
-def draw_frequency(cfg: EnvConfig, u: float) -> float:
-    """Excitation frequency (Hz) for a uniform variate ``u`` in [0, 1), by inverse CDF.
-
-    The density is uniform over ``frequency_band``, mixed with probability
-    ``resonance_fraction`` with a uniform density over ``resonance_window``.
-    """
-    lo, hi = cfg.frequency_band
-    frac = cfg.resonance_fraction
-    if u < frac:
-        a, b = cfg.resonance_window
-        return a + (u / frac) * (b - a)
-    return lo + ((u - frac) / (1.0 - frac)) * (hi - lo)
-
-
-def _reset_options(cfg: EnvConfig, options: dict | None, rng: np.random.Generator):
-    if options is not None and not isinstance(options, dict):
-        raise TypeError(
-            f"options={options!r} must be a dict or None; known keys: ['excitation_frequency', 'start']"
-        )
-    options = dict(options or {})
-    unknown = set(options) - {"excitation_frequency", "start"}
-    if unknown:
-        raise TypeError(f"unknown reset option(s) {sorted(unknown)}; known: ['excitation_frequency', 'start']")
-    freq = options.get("excitation_frequency", cfg.excitation_frequency)
-    # draw even when fixed so that the RNG stream does not depend on the options
-    drawn = draw_frequency(cfg, float(rng.random()))
-    if freq is None:
-        freq = drawn
-    freq = check_real("excitation_frequency", freq, *frequency_range(cfg.frequency_band))
-    start = options.get("start", cfg.start)
-    if not isinstance(start, str) or start not in ("settled", "rest"):
-        raise ValueError(f"start={start!r} must be 'settled' or 'rest'")
-    return freq, start
+    def _observe(self, infos: dict):
+        """(observation, info) of the env now, from the batched ``infos``; draws a human frame."""
+        obs = self.sim.observation()[0]
+        info = split_infos(infos, 1)[0]
+        if self.render_mode == "human":
+            self.render()
+        return obs, info

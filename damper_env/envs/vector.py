@@ -11,19 +11,34 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from .semi_active import (
-    DamperSim,
-    SemiActiveDamperEnv,
-    _check_action,
-    _obs_space,
-    _reset_options,
-    check_bool,
-    make_config,
-)
+from .. import MAX_EPISODE_STEPS
+from .actions import batch_actions
+from .config import RESET_OPTIONS, _reset_options, check_bool, make_config
+from .render import draw_frames
+from .semi_active import SemiActiveDamperEnv
+from .sim import DamperSim, obs_space, split_infos
 
 __all__ = ["DamperVectorEnv", "SB3VecEnv", "DEFAULT_MAX_EPISODE_STEPS"]
 
-DEFAULT_MAX_EPISODE_STEPS = 2000
+#: the registered episode length (``damper_env.MAX_EPISODE_STEPS``), the vector env's default
+DEFAULT_MAX_EPISODE_STEPS = MAX_EPISODE_STEPS
+#: an episode length that never ends an episode (``max_episode_steps=None``)
+_NO_LIMIT = np.iinfo(np.int64).max
+
+
+def check_max_episode_steps(value) -> int | None:
+    """``max_episode_steps`` as an int, or None (no time limit); ``ValueError`` naming it otherwise.
+
+    A bool is refused: ``True`` is an int to Python, but not a step count.
+    """
+    if value is None:
+        return None
+    if isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"max_episode_steps={value!r} is a bool, not a step count; it must be a positive integer "
+                         "or None")
+    if not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f"max_episode_steps={value!r} must be a positive integer or None")
+    return int(value)
 
 
 def _seeds(seed, n: int):
@@ -52,8 +67,7 @@ class DamperVectorEnv(VectorEnv):
                  render_mode: str | None = None, **kwargs: Any):
         if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"num_envs={num_envs!r} must be an integer >= 1")
-        if max_episode_steps is not None and (not isinstance(max_episode_steps, (int, np.integer)) or max_episode_steps < 1):
-            raise ValueError(f"max_episode_steps={max_episode_steps!r} must be a positive integer or None")
+        max_episode_steps = check_max_episode_steps(max_episode_steps)
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode={render_mode!r} must be 'rgb_array' or None for the vector env")
         self.cfg = make_config(**kwargs)
@@ -62,7 +76,7 @@ class DamperVectorEnv(VectorEnv):
         self.render_mode = render_mode
         self.sim = DamperSim(self.cfg, self.num_envs)
         self.single_action_space = spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
-        self.single_observation_space = _obs_space(self.cfg.privileged)
+        self.single_observation_space = obs_space(self.cfg.privileged)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.frequency_band = self.cfg.frequency_band
@@ -91,62 +105,45 @@ class DamperVectorEnv(VectorEnv):
             self.reset_index(i, s, options)
         self._autoreset[:] = False
         obs = self.sim.observation()
-        return obs, self._infos(np.zeros((self.num_envs, 4)), np.zeros(self.num_envs), np.zeros(self.num_envs))
+        return obs, self.sim.reset_infos()
 
     def step(self, actions):
-        a = _check_action(actions, self.num_envs)
-        msq = self.sim.step(a)
-        reward, vib, eff = self.sim.rewards(msq, a)
-        self.sim.last_action[:] = a
-        self._elapsed += 1
-        if self._autoreset.any():
-            for i in np.flatnonzero(self._autoreset):
-                self.reset_index(int(i))
-            reward[self._autoreset] = 0.0
-            vib[self._autoreset] = 0.0
-            eff[self._autoreset] = 0.0
-            msq[self._autoreset] = 0.0
+        limit = _NO_LIMIT if self.max_episode_steps is None else self.max_episode_steps
+        msq, reward, vib, eff, truncated = self.step_batch(actions, limit)
+        # Gymnasium's next-step autoreset: an episode that ended at the last step is reset now
+        # and reports a zero reward
+        done = self._autoreset
+        if done.any():
+            self.reset_where(done)
+            for arr in (reward, vib, eff, msq):
+                arr[done] = 0.0
         terminated = np.zeros(self.num_envs, dtype=bool)
-        if self.max_episode_steps is None:
-            truncated = np.zeros(self.num_envs, dtype=bool)
-        else:
-            truncated = self._elapsed >= self.max_episode_steps
-        truncated &= ~self._autoreset
+        truncated &= ~done
         self._autoreset = terminated | truncated
         obs = self.sim.observation()
-        return obs, reward, terminated, truncated, self._infos(msq, vib, eff)
+        return obs, reward, terminated, truncated, self.sim.infos(msq, reward_vibration=vib, reward_effort=eff)
 
+    # the batch step under both ``step`` and ``SB3VecEnv.step_wait`` -------------------
+    def step_batch(self, actions, limits):
+        """Advance every sub-env one control period: (tip measures (n, 4), reward, vibration
+        and effort terms (n,), truncated (n,): the episode has run ``limits`` steps)."""
+        a = batch_actions(actions, self.num_envs)
+        sim = self.sim
+        msq = sim.step(a)
+        reward, vib, eff = sim.rewards(msq, a)
+        sim.last_action[:] = a
+        self._elapsed += 1
+        return msq, reward, vib, eff, self._elapsed >= limits
 
-    def _infos(self, msq, vib, eff) -> dict:
-        m = self.sim.meas
-        return {
-            "time": m[:, 18].copy(),
-            "tip_displacement": m[:, 19:21].copy(),
-            "tip_dynamic": m[:, 2:4].copy(),
-            "normal_force": m[:, 7:9].copy(),
-            "friction_force": m[:, 9:11].copy(),
-            "radial_load": m[:, 4].copy(),
-            "actuator_command": self.sim.command + self.sim.f_c,
-            "excitation_frequency": self.sim.frequency.copy(),
-            "actuator_work": m[:, 22].copy(),
-            "mean_square_tip": msq[:, :2].copy(),
-            "tip_amplitude_sq": msq[:, 2:].copy(),
-            "energy": {
-                "input": m[:, 13].copy(),
-                "friction": m[:, 14:16].copy(),
-                "material": m[:, 16].copy(),
-                "stored": m[:, 17].copy(),
-            },
-            "reward_vibration": vib.copy(),
-            "reward_effort": eff.copy(),
-        }
+    def reset_where(self, done: np.ndarray) -> None:
+        """Auto-reset: reset each sub-env where ``done``, with its own RNG stream."""
+        for i in np.flatnonzero(done):
+            self.reset_index(int(i))
 
     def render(self):
         if self.render_mode != "rgb_array":
             return None
-        from .render import draw_frame
-
-        return tuple(draw_frame(self.sim, i) for i in range(self.num_envs))
+        return tuple(draw_frames(self.sim, range(self.num_envs)))
 
 
 try:  # the SB3 adapter is optional at import time
@@ -159,28 +156,6 @@ except ImportError:  # pragma: no cover
 PER_ENV_ATTRS = ("max_episode_steps", "np_random")
 #: methods of ``DamperVectorEnv`` whose first argument is a sub-env index
 INDEX_METHODS = ("reset_index",)
-_NO_LIMIT = np.iinfo(np.int64).max
-_RESET_KEYS = ("excitation_frequency", "start")
-
-
-def _check_max_steps(value):
-    if value is not None and (isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer))
-                              or value < 1):
-        raise ValueError(f"max_episode_steps={value!r} must be a positive integer or None")
-    return None if value is None else int(value)
-
-
-def _split_infos(batch: dict, n: int) -> list[dict]:
-    """Per-env dicts of a batched info dict (1-D arrays to floats, rows to arrays; nested dicts too)."""
-    keys, cols = list(batch), []
-    for val in batch.values():
-        if isinstance(val, dict):
-            cols.append(_split_infos(val, n))
-        elif val.ndim == 1:
-            cols.append(val.tolist())
-        else:
-            cols.append(list(val))  # row views of a fresh array
-    return [dict(zip(keys, row)) for row in zip(*cols)]
 
 
 class SB3VecEnv(_SB3VecEnv):
@@ -240,8 +215,7 @@ class SB3VecEnv(_SB3VecEnv):
             v.reset_index(i, s, self._options[i] or None)
         self._seed = self._fixed_seed  # seed once, as SB3's DummyVecEnv does, unless fixed
         self._reset_options()  # options too are used once, as in DummyVecEnv
-        n = self.num_envs
-        self.reset_infos = _split_infos(v._infos(np.zeros((n, 4)), np.zeros(n), np.zeros(n)), n)
+        self.reset_infos = split_infos(v.sim.reset_infos(), self.num_envs)
         return v.sim.observation()
 
     def seed(self, seed: int | None = None):
@@ -261,9 +235,9 @@ class SB3VecEnv(_SB3VecEnv):
         for i, o in enumerate(opts):
             if o is not None and not isinstance(o, dict):
                 raise TypeError(f"options[{i}]={o!r} must be a dict or None")
-            unknown = set(o or {}) - set(_RESET_KEYS)
+            unknown = set(o or {}) - set(RESET_OPTIONS)
             if unknown:
-                raise TypeError(f"unknown reset option(s) {sorted(unknown)} in options[{i}]; known: {list(_RESET_KEYS)}")
+                raise TypeError(f"unknown reset option(s) {sorted(unknown)} in options[{i}]; known: {list(RESET_OPTIONS)}")
         self._options = [copy.deepcopy(dict(o or {})) for o in opts]
 
     def step_async(self, actions: np.ndarray) -> None:
@@ -272,23 +246,18 @@ class SB3VecEnv(_SB3VecEnv):
     def step_wait(self):
         v = self.venv
         n = self.num_envs
-        a = _check_action(self._actions, n)
-        msq = v.sim.step(a)
-        reward, vib, eff = v.sim.rewards(msq, a)
-        v.sim.last_action[:] = a
-        v._elapsed += 1
+        msq, reward, vib, eff, trunc = v.step_batch(self._actions, self._limits)
         obs = v.sim.observation()
-        trunc = v._elapsed >= self._limits
-        infos = _split_infos(v._infos(msq, vib, eff), n)
+        infos = split_infos(v.sim.infos(msq, reward_vibration=vib, reward_effort=eff), n)
         for i in range(n):
             infos[i]["TimeLimit.truncated"] = bool(trunc[i])
         if trunc.any():
+            # SB3's convention: a sub-env that ends is reset at once, its last observation kept
             for i in np.flatnonzero(trunc):
-                i = int(i)
-                infos[i]["terminal_observation"] = obs[i].copy()
-                v.reset_index(i)
+                infos[int(i)]["terminal_observation"] = obs[int(i)].copy()
+            v.reset_where(trunc)
             obs = v.sim.observation()
-            fresh = _split_infos(v._infos(np.zeros((n, 4)), np.zeros(n), np.zeros(n)), n)
+            fresh = split_infos(v.sim.reset_infos(), n)
             for i in np.flatnonzero(trunc):
                 self.reset_infos[int(i)] = fresh[int(i)]
         return obs, reward.astype(np.float32), trunc.copy(), infos
@@ -299,9 +268,7 @@ class SB3VecEnv(_SB3VecEnv):
     def get_images(self):
         """One rgb frame per sub-env. Drawn whatever the render_mode (``DummyVecEnv`` returns
         Nones without ``rgb_array``); ``render()`` follows SB3 and needs ``render_mode="rgb_array"``."""
-        from .render import draw_frame
-
-        return [draw_frame(self.venv.sim, i) for i in range(self.num_envs)]
+        return draw_frames(self.venv.sim, range(self.num_envs))
 
     def get_attr(self, attr_name, indices=None):
         idx = self._idx(indices)
@@ -315,7 +282,7 @@ class SB3VecEnv(_SB3VecEnv):
     def set_attr(self, attr_name, value, indices=None) -> None:
         idx = self._idx(indices)
         if attr_name == "max_episode_steps":
-            value = _check_max_steps(value)
+            value = check_max_episode_steps(value)
             self._limits[idx] = _NO_LIMIT if value is None else value
             if len(set(self._limits.tolist())) == 1:  # keep the shared env's value in step
                 self.venv.max_episode_steps = value
@@ -334,18 +301,14 @@ class SB3VecEnv(_SB3VecEnv):
             out = []
             for i in idx:
                 v.reset_index(i, *method_args, **method_kwargs)
-                n = v.num_envs
-                info = _split_infos(v._infos(np.zeros((n, 4)), np.zeros(n), np.zeros(n)), n)[i]
-                out.append((v.sim.observation()[i], info))
+                out.append((v.sim.observation()[i], split_infos(v.sim.reset_infos(), v.num_envs)[i]))
             return out
         if method_name == "render":
             if method_args or method_kwargs:
                 raise TypeError("env_method('render') takes no arguments")
             if self.render_mode != "rgb_array":
                 return [None for _ in idx]
-            from .render import draw_frame
-
-            return [draw_frame(v.sim, i) for i in idx]
+            return draw_frames(v.sim, idx)
         method = getattr(v, method_name)
         if method_name in INDEX_METHODS:
             return [method(i, *method_args, **method_kwargs) for i in idx]

@@ -22,6 +22,7 @@ from agents.controllers import SynchronousModulation
 from agents.evaluation import EvalSettings, run_frequency_response
 from damper_env.envs.semi_active import TIP_MEAN_TIME, TIP_REF
 from damper_env.envs.vector import DamperVectorEnv
+from damper_env.physics.core import MEAS
 
 MEAN, AMP = 20_000.0, 2_000.0  # N: keeps both faces stuck with a wide margin
 FREQS = np.array([22.5, 23.8, 26.0, 28.0])  # Hz: below, at and between the stuck resonances
@@ -63,7 +64,7 @@ def modulated_run():
         obs, _, _, _, info = venv2.step(ctrl2(obs).reshape(-1, 1))
         if k >= n_steps - n_win:
             vib.append(info["reward_vibration"])
-            stuck &= bool(np.all(venv2.sim.meas[:, 11:13] == 1.0))
+            stuck &= bool(np.all(venv2.sim.meas[:, MEAS.status] == 1.0))
     fr = run_frequency_response(venv, FREQS, ctrl, settings, "modulation")
     return venv.model, fr, np.mean(vib, axis=0), stuck
 

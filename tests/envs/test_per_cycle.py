@@ -24,6 +24,7 @@ from agents.evaluation import EvalSettings, evaluate_controller, evaluate_passiv
 from damper_env import CYCLE_ENV_ID, ENV_ID
 from damper_env.envs.per_cycle import CONTROL_PERIOD, SemiActiveDamperCycleEnv, root_stress
 from damper_env.envs.semi_active import TIP_REF
+from damper_env.physics.core import MEAS
 
 WARM = 0.2
 
@@ -36,7 +37,7 @@ def make(**kw):
 def theta_of(env) -> float:
     """The sim's engine-order phase now, in [-pi, pi)."""
     m = env.unwrapped.sim.meas[0]
-    return math.atan2(m[5], m[6])
+    return math.atan2(m[MEAS.phase_sin], m[MEAS.phase_cos])
 
 
 # --------------------------------------------------------------------------- checkers
@@ -157,7 +158,7 @@ def test_reward_and_features_against_the_frequency_domain_solution(f):
         if k >= int(4.5 * f) - 10:
             rewards.append(r)
             obs_hist.append(obs)
-            stuck &= bool(np.all(env.sim.meas[0, 11:13] == 1.0))
+            stuck &= bool(np.all(env.sim.meas[0, MEAS.status] == 1.0))
     assert stuck
     X = _tip_phasors(env.model, f)
     exact = -(np.abs(X) ** 2).sum() / (2 * TIP_REF**2)
@@ -177,7 +178,7 @@ def test_decisions_stay_locked_to_the_engine_order_phase(f):
     step_phase = 2 * math.pi * f * CONTROL_PERIOD
     assert -1e-9 < theta_of(env) < step_phase  # theta = 0 at t = 0, to rounding
     per = 1.0 / (f * CONTROL_PERIOD)
-    total = int(round(env.unwrapped.sim.meas[0, 18] / CONTROL_PERIOD))
+    total = int(round(env.unwrapped.sim.meas[0, MEAS.time] / CONTROL_PERIOD))
     rng = np.random.default_rng(0)
     for j in range(1, 49):
         _, _, _, _, info = env.step(rng.uniform(-1, 1, 5).astype(np.float32))

@@ -160,6 +160,22 @@ def test_vector_env_bad_kwargs(kwargs, exc, name):
         DamperVectorEnv(**{"num_envs": 2, "warmup": 0.0, **kwargs})
 
 
+@pytest.mark.parametrize("flag", [True, False, np.True_])
+def test_a_bool_max_episode_steps_is_refused_up_front(flag):
+    """``True`` is an int to Python, but not a step count: refused by the vector env itself,
+    through ``gym.make_vec`` and the SB3 adapter alike, naming the argument and the value."""
+    match = rf"max_episode_steps={flag!r} is a bool, not a step count; it must be a positive integer or None"
+    with pytest.raises(ValueError, match=match):
+        gym.make_vec(ENV_ID, num_envs=2, max_episode_steps=flag, warmup=0.0)
+    with pytest.raises(ValueError, match=match):
+        DamperVectorEnv(num_envs=2, max_episode_steps=flag, warmup=0.0)
+    with pytest.raises(ValueError, match=match):
+        SB3VecEnv(num_envs=2, max_episode_steps=flag, warmup=0.0)
+    sb3 = SB3VecEnv(num_envs=2, max_episode_steps=5, warmup=0.0)
+    with pytest.raises(ValueError, match=match):
+        sb3.set_attr("max_episode_steps", flag)
+
+
 def test_vector_env_bad_actions():
     venv = DamperVectorEnv(num_envs=3, warmup=0.0)
     venv.reset(seed=1)

@@ -153,14 +153,14 @@ def test_env_dissipative_mode_and_checker():
 def _sync_tip_and_friction(substep: float, seconds: float = 1.5, window: float = 0.5):
     """Tip amplitude (m) and friction per cycle (J) of the tuned synchronous law at F_RES in
     the dissipative mode, the core's substep forced to ``substep`` s (1 ms control)."""
-    import damper_env.envs.semi_active as sa
+    import damper_env.envs.config as config  # make_config reads the substeps there
 
-    saved = sa.DISSIPATIVE_SUBSTEP
-    sa.DISSIPATIVE_SUBSTEP = substep
+    saved = config.DISSIPATIVE_SUBSTEP
+    config.DISSIPATIVE_SUBSTEP = substep
     try:
-        env = sa.SemiActiveDamperEnv(actuation="dissipative", excitation_frequency=F_RES)
+        env = SemiActiveDamperEnv(actuation="dissipative", excitation_frequency=F_RES)
     finally:
-        sa.DISSIPATIVE_SUBSTEP = saved
+        config.DISSIPATIVE_SUBSTEP = saved
     assert env.sim.model.substep == pytest.approx(substep, rel=1e-12)
     obs, _ = env.reset(seed=3)
     ctrl = SynchronousModulation(**load_tuned()["synchronous_modulation"])
