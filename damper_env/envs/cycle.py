@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..physics import core
-from ..physics.core import MEAS
+from ..physics.fields import MEAS
 from ..physics.stress import _stress_pair
 from .actions import action_for_load, load_for_action
 from .config import OBS_BOUND, PLATFORM_REF, TIP_REF

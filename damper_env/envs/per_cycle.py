@@ -8,7 +8,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from ..physics.core import MEAS
+from ..physics.fields import MEAS
 from ..physics.params import check_real
 from ..physics.stress import STRESS_REF, root_dofs, root_stress, root_stress_coefficients  # noqa: F401
 from .actions import action_array, action_for_load

@@ -27,7 +27,7 @@ def draw_frame(sim, i: int) -> np.ndarray:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from ..physics import core
+    from ..physics.state import contact_forces
 
     fig = Figure(figsize=(WIDTH / DPI, HEIGHT / DPI), dpi=DPI)
     FigureCanvasAgg(fig)
@@ -40,7 +40,7 @@ def draw_frame(sim, i: int) -> np.ndarray:
         ax.plot(x0 + w, y, color=col, lw=4, solid_capstyle="round")
         j = sc.platform_node
         ax.plot([x0 + w[j] - 0.06, x0 + w[j] + 0.06], [yp, yp], color=col, lw=3)
-    normal, friction, _ = core.contact_forces(sim.model, sim.states[i : i + 1])
+    normal, friction, _ = contact_forces(sim.model, sim.states[i : i + 1])
     n = sim.model.n_dof
     ud, vd = sim.states[i, n - 2] * EXAGGERATION, sim.states[i, n - 1] * EXAGGERATION
     wedge = np.array([[-0.08, 0.0], [0.0, 0.05], [0.08, 0.0], [-0.08, 0.0]])

@@ -7,8 +7,8 @@ import math
 import numpy as np
 from gymnasium import spaces
 
-from ..physics import core
-from ..physics.core import MEAS
+from ..physics import core, state
+from ..physics.fields import MEAS
 from ..physics.model import DamperModel, build_model
 from .actions import action_for_load, load_for_action
 from .config import (
@@ -121,11 +121,11 @@ class DamperSim:
         self.command = np.zeros(n_env)  # actuator command, N
         self.msq = np.zeros((n_env, 4))
         self.frequency = np.full(n_env, sc.excitation.frequency)
-        self.exc = core.excitation_array(self.frequency, sc.excitation.amplitude, 0.0, sc.excitation.interblade_phase, n_env)
+        self.exc = state.excitation_array(self.frequency, sc.excitation.amplitude, 0.0, sc.excitation.interblade_phase, n_env)
         self.last_action = np.zeros(n_env)
         # static tips / platforms under the base load and per newton of actuator load
-        s0 = core.initial_state(self.model, 0.0, 1)[0]
-        s1 = core.initial_state(self.model, 1000.0, 1)[0]
+        s0 = state.initial_state(self.model, 0.0, 1)[0]
+        s1 = state.initial_state(self.model, 1000.0, 1)[0]
         tl, tr = self.model.tip_dofs
         wl, _, wr, _ = self.model.platform_dofs
         self.statics = np.array([
@@ -169,8 +169,8 @@ class DamperSim:
         """Reset env ``i`` to rest (or settled under the passive load) at ``frequency`` Hz."""
         sc = self.cfg.scenario
         self.frequency[i] = frequency
-        self.exc[i] = core.excitation_array(frequency, sc.excitation.amplitude, phase0, sc.excitation.interblade_phase, 1)[0]
-        self.states[i] = core.initial_state(self.model, 0.0, 1)[0]
+        self.exc[i] = state.excitation_array(frequency, sc.excitation.amplitude, phase0, sc.excitation.interblade_phase, 1)[0]
+        self.states[i] = state.initial_state(self.model, 0.0, 1)[0]
         self.command[i] = 0.0
         self.msq[i] = 0.0
         self.tip_mean[i] = self.statics[:2]
@@ -191,7 +191,7 @@ class DamperSim:
         self.states[i, lay.w_ext : lay.d_fric + 2] = 0.0
         self.states[i, lay.w_act] = 0.0
         self.states[i, lay.unsettled] = 0.0
-        self.states[i, lay.stored_ref] = core._stored_energy(self.model, self.states[i : i + 1])[0]
+        self.states[i, lay.stored_ref] = state.stored_energy(self.model, self.states[i : i + 1])[0]
         core.measure(self.model, self.states, self.statics, self.exc, self.meas, self._obs_map, self.obs)
 
     def step(self, actions: np.ndarray) -> np.ndarray:

@@ -5,16 +5,8 @@ Pure functions over frozen parameter dataclasses and float64 state arrays; see
 """
 
 from .beam import cantilever_frequencies, cantilever_matrices, element_matrices
-from .core import (
-    HIST_FIELDS,
-    DivergenceError,
-    advance,
-    contact_forces,
-    energy_ledger,
-    excitation_array,
-    initial_state,
-    tip_displacement,
-)
+from .core import DivergenceError, advance
+from .fields import HIST_FIELDS
 from .model import DamperModel, PairFrequencies, build_model, pair_frequencies
 from .params import (
     ActuatorParams,
@@ -24,6 +16,7 @@ from .params import (
     ScenarioParams,
     default_scenario,
 )
+from .state import contact_forces, energy_ledger, excitation_array, initial_state, tip_displacement
 
 __all__ = [
     "ActuatorParams",

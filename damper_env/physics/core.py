@@ -1,8 +1,9 @@
 """Fixed-step core: batched substeps of the exact-discretised model (numba).
 
 Pure functions over a ``DamperModel`` and float64 state arrays of shape
-``(n_envs, layout.size)``. No RNG, env or rendering. The one hot loop, ``_advance``,
-is compiled with numba; everything else is vectorised numpy.
+``(n_envs, layout.size)``. No RNG, env or rendering. The hot loops, ``_advance`` (the
+substeps) and ``_measure`` (the measurements, columns named in ``fields``), are compiled
+with numba; the rest state, contact forces and energy ledger in numpy are in ``state``.
 """
 
 from __future__ import annotations
@@ -13,18 +14,11 @@ import math
 import numba
 import numpy as np
 
+from .fields import HIST_FIELDS, MEAS, MEAS_FIELDS, MeasColumns  # noqa: F401  (moved to fields; re-exported)
 from .model import AUGMENTED_TAIL, DamperModel, Layout
 
-__all__ = [
-    "initial_state",
-    "advance",
-    "contact_forces",
-    "energy_ledger",
-    "tip_displacement",
-    "excitation_array",
-    "DivergenceError",
-    "mean_rate_for",
-]
+__all__ = ["advance", "measure", "step_and_measure", "DivergenceError", "mean_rate_for", "HIST_FIELDS", "MEAS_FIELDS",
+           "MEAS"]
 
 OPEN, STICK, SLIP_POS, SLIP_NEG = 0, 1, 2, 3
 MAX_ITER = 8
@@ -353,70 +347,6 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
         msq[e, 3] = acc3 / n_sub
 
 
-#: fields of the per-substep history returned by ``advance(..., history=True)``
-HIST_FIELDS = (
-    "tip_left",  # m
-    "tip_right",  # m
-    "normal_left",  # N
-    "friction_left",  # N
-    "normal_right",  # N
-    "friction_right",  # N
-    "elastic_left",  # s - z, m (tangential spring stretch)
-    "elastic_right",  # m
-    "actuator_load",  # N
-    "tangential_gap_left",  # s, m (relative tangential displacement of the face)
-    "tangential_gap_right",  # m
-    "actuator_work",  # J, the actuator's work since reset (the state's ledger entry)
-    "radial_velocity",  # m/s, the wedge's radial velocity v_r (outward positive)
-)
-
-
-def excitation_array(frequency, amplitude, phase_left, interblade_phase, n_env: int) -> np.ndarray:
-    """Pack per-env excitation (omega rad/s, N/m, left phase rad, right phase rad), (n_env, 4)."""
-    exc = np.empty((n_env, 4))
-    exc[:, 0] = 2.0 * np.pi * np.broadcast_to(np.asarray(frequency, float), (n_env,))
-    exc[:, 1] = np.broadcast_to(np.asarray(amplitude, float), (n_env,))
-    ph = np.broadcast_to(np.asarray(phase_left, float), (n_env,))
-    exc[:, 2] = ph
-    exc[:, 3] = ph - np.broadcast_to(np.asarray(interblade_phase, float), (n_env,))
-    return exc
-
-
-def initial_state(model: DamperModel, actuator_load=0.0, n_env: int = 1) -> np.ndarray:
-    """Static rest state(s), shape (n_env, layout.size).
-
-    The blades are at rest; the damper sits in the static equilibrium under the
-    centrifugal load, gravity and ``actuator_load`` (N, radial, already achieved), with
-    relaxed tangential springs (sliders at the tangential gaps): the state reached when
-    the load is applied slowly with some dither, and the frictionless wedge equilibrium.
-    """
-    lay = model.layout
-    n = model.n_dof
-    G = model.gap_matrix
-    kc = model.contact_stiffness
-    pa = np.broadcast_to(np.asarray(actuator_load, float), (n_env,))
-    kn_only = kc.copy()
-    kn_only[1::2] = 0.0
-    Ks = model.stiffness + G.T @ (kn_only[:, None] * G)
-    rhs = model.const_force[None, :] + np.outer(pa, np.eye(n)[model.radial_dof])
-    q = np.linalg.solve(Ks, rhs.T).T
-    states = np.zeros((n_env, lay.size))
-    states[:, :n] = q
-    states[:, lay.load] = pa
-    g = q @ G.T
-    if np.any(g[:, 0::2] < 0.0):
-        raise ValueError(
-            "radial load must keep both faces closed at rest; total radial load "
-            f"{model.centrifugal_load + pa} N gives an open face"
-        )
-    states[:, lay.z] = g[:, 1]
-    states[:, lay.z + 1] = g[:, 3]
-    states[:, lay.status] = 1.0
-    states[:, lay.status + 1] = 1.0
-    states[:, lay.stored_ref] = _stored_energy(model, states)
-    return states
-
-
 def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int, history: bool = False,
             tip_mean=None, mean_rate: float = 0.0, dissipative: bool = False, tip_ref=None):
     """Advance states in place by ``n_sub`` substeps of ``model.substep`` s.
@@ -531,63 +461,6 @@ def _check_tip_mean(tip_mean, mean_rate, n_env: int):
 def mean_rate_for(time_constant: float, substep: float) -> float:
     """Weight per substep of a running mean with ``time_constant`` s (0 for a fixed reference)."""
     return 0.0 if time_constant <= 0.0 or not math.isfinite(time_constant) else -math.expm1(-substep / time_constant)
-
-
-#: fields of ``measure``'s output rows
-MEAS_FIELDS = (
-    "relative_displacement",  # w_L - w_R at the platforms about the static value, m
-    "relative_velocity",  # m/s
-    "tip_dynamic_left",  # m, about the static position under the current achieved load (not a
-    # vibration amplitude: it removes the quasi-static response to the load itself)
-    "tip_dynamic_right",  # m
-    "radial_load",  # total radial load on the damper, N
-    "phase_sin",
-    "phase_cos",
-    "normal_left",  # N
-    "normal_right",  # N
-    "friction_left",  # N
-    "friction_right",  # N
-    "status_left",  # 0 open, 1 stick, 2 slip+, 3 slip-
-    "status_right",
-    "energy_input",  # J since reset
-    "energy_friction_left",  # J
-    "energy_friction_right",  # J
-    "energy_material",  # J
-    "energy_stored",  # J, change since reset
-    "time",  # s
-    "tip_left",  # m, absolute
-    "tip_right",  # m
-    "excitation_frequency",  # Hz
-    "energy_actuator",  # J since reset: work of the actuator's load (part of energy_input)
-)
-
-
-class MeasColumns:
-    """Named columns of ``measure``'s rows, resolved once: read ``meas[:, MEAS.time]`` or
-    ``meas[:, MEAS.tips]``, never a column number. Every name of ``MEAS_FIELDS`` is an int
-    attribute; the pairs (left, right) are slices."""
-
-    __slots__ = (*MEAS_FIELDS, "tip_dynamic", "normal", "friction", "status", "energy_friction", "tips")
-
-    def __init__(self):
-        for i, name in enumerate(MEAS_FIELDS):
-            object.__setattr__(self, name, i)
-        for pair, left in (("tip_dynamic", "tip_dynamic_left"), ("normal", "normal_left"),
-                           ("friction", "friction_left"), ("status", "status_left"),
-                           ("energy_friction", "energy_friction_left"), ("tips", "tip_left")):
-            i = MEAS_FIELDS.index(left)
-            assert MEAS_FIELDS[i + 1] == left.replace("left", "right")
-            object.__setattr__(self, pair, slice(i, i + 2))
-
-    def __setattr__(self, name, value):
-        raise AttributeError("MEAS is read-only")
-
-    def __len__(self) -> int:
-        return len(MEAS_FIELDS)
-
-
-#: the named columns of ``measure``'s output (``MEAS.tips``, ``MEAS.time``, ...)
-MEAS = MeasColumns()
 
 
 @numba.njit(cache=True)
@@ -726,63 +599,14 @@ def measure(model: DamperModel, states, statics, excitation, out=None, obs_map=N
     return out
 
 
-def tip_displacement(model: DamperModel, states) -> np.ndarray:
-    """Tip displacement of (left, right) blade, m, shape (n_env, 2)."""
-    return states[:, list(model.tip_dofs)]
+_MOVED_TO_STATE = ("excitation_array", "initial_state", "tip_displacement", "contact_forces", "energy_ledger",
+                   "stored_energy", "_stored_energy")
 
 
-def contact_forces(model: DamperModel, states):
-    """(normal (n_env, 2), friction (n_env, 2), gaps (n_env, 4)) in N, N, m.
+def __getattr__(name: str):
+    # moved to state; re-exported for existing imports (lazily: state imports this module)
+    if name in _MOVED_TO_STATE:
+        from . import state
 
-    Forces follow each face's current status (open, stick or slip), including the
-    contact dashpots; gaps are (p_L, s_L, p_R, s_R).
-    """
-    lay = model.layout
-    n = model.n_dof
-    G = model.gap_matrix
-    g = states[:, :n] @ G.T
-    gv = states[:, n : 2 * n] @ G.T
-    kc = model.contact_stiffness
-    cc = model.contact_damping
-    mu = model.scenario.damper.friction_coefficient
-    status = states[:, lay.status : lay.status + 2]
-    z = states[:, lay.z : lay.z + 2]
-    closed = status != OPEN
-    normal = np.where(closed, kc[0::2] * g[:, 0::2] + cc[0::2] * gv[:, 0::2], 0.0)
-    stick = kc[1::2] * (g[:, 1::2] - z) + cc[1::2] * gv[:, 1::2]
-    sign = np.where(status == SLIP_POS, 1.0, -1.0)
-    friction = np.where(status == STICK, stick, np.where(closed, sign * mu * normal, 0.0))
-    return normal, friction, g
-
-
-def energy_ledger(model: DamperModel, states) -> dict:
-    """Cumulative energy since reset, J: input, friction (n_env, 2), material, stored.
-
-    ``stored`` is kinetic + blade strain + contact spring energy; ``input`` is the work
-    of the excitation and of all radial loads (centrifugal, gravity, actuator) since
-    reset, and ``stored`` is measured from its value at reset (so ``input`` equals
-    ``material + friction.sum() + stored``).
-    """
-    lay = model.layout
-    w_ext = states[:, lay.w_ext].copy()
-    material = states[:, lay.d_mat].copy()
-    friction = states[:, lay.d_fric : lay.d_fric + 2].copy()
-    stored = _stored_energy(model, states) - states[:, lay.stored_ref]
-    return {"input": w_ext, "friction": friction, "material": material, "stored": stored}
-
-
-def _stored_energy(model: DamperModel, states) -> np.ndarray:
-    """Kinetic + blade strain + contact spring energy, J, shape (n_env,)."""
-    n = model.n_dof
-    lay = model.layout
-    kc = model.contact_stiffness
-    g = states[:, :n] @ model.gap_matrix.T
-    closed = states[:, lay.status : lay.status + 2] != OPEN
-    normal = np.where(closed, kc[0::2] * g[:, 0::2], 0.0)
-    fr = kc[1::2] * (g[:, 1::2] - states[:, lay.z : lay.z + 2])
-    q = states[:, :n]
-    v = states[:, n : 2 * n]
-    kin = 0.5 * np.einsum("ei,ij,ej->e", v, model.mass, v)
-    strain = 0.5 * np.einsum("ei,ij,ej->e", q, model.stiffness, q)
-    contact = 0.5 * (normal**2 / kc[0::2]).sum(1) + 0.5 * (fr**2 / kc[1::2]).sum(1)
-    return kin + strain + contact
+        return getattr(state, name.lstrip("_"))
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -58,8 +58,6 @@ up to the trapezoidal rule on the slider motion.
 
 from __future__ import annotations
 
-import contextlib
-import ctypes
 import functools
 import math
 from dataclasses import dataclass
@@ -69,6 +67,7 @@ import numpy as np
 import scipy.linalg
 
 from .beam import cantilever_matrices
+from .blas import single_blas_thread
 from .params import GRAVITY, ScenarioParams, check_real
 
 __all__ = ["DamperModel", "build_model", "pair_frequencies", "PairFrequencies", "Layout", "Assembly", "assemble",
@@ -335,59 +334,6 @@ def _mode_matrix(base, Minv, G, kc, cc, mu, sl: int, sr: int, n: int, iz: int):
 LEVELS = 3
 
 
-# (get, set) thread-count functions of the OpenBLAS builds numpy and scipy ship
-_OPENBLAS_THREAD_FUNCS = (
-    ("scipy_openblas_get_num_threads64_", "scipy_openblas_set_num_threads64_"),
-    ("scipy_openblas_get_num_threads", "scipy_openblas_set_num_threads"),
-    ("openblas_get_num_threads64_", "openblas_set_num_threads64_"),
-    ("openblas_get_num_threads", "openblas_set_num_threads"),
-)
-
-
-@functools.lru_cache(maxsize=1)
-def _openblas_thread_controls() -> tuple:
-    """(get, set) ctypes functions of every OpenBLAS loaded in this process (Linux; else ())."""
-    try:
-        with open("/proc/self/maps") as f:
-            paths = sorted({ln.split(maxsplit=5)[5].strip() for ln in f
-                            if "openblas" in ln.lower() and len(ln.split(maxsplit=5)) == 6})
-    except OSError:
-        return ()
-    out = []
-    for path in paths:
-        try:
-            lib = ctypes.CDLL(path)
-        except OSError:
-            continue
-        for get_name, set_name in _OPENBLAS_THREAD_FUNCS:
-            get, set_ = getattr(lib, get_name, None), getattr(lib, set_name, None)
-            if get is not None and set_ is not None:
-                get.restype = ctypes.c_int
-                set_.argtypes = [ctypes.c_int]
-                out.append((get, set_))
-                break
-    return tuple(out)
-
-
-@contextlib.contextmanager
-def _single_blas_thread():
-    """Run the block with OpenBLAS on one thread, then restore its thread counts.
-
-    The build multiplies and exponentiates matrices of 60-300 rows, too small for
-    threaded BLAS: on 2 cores OpenBLAS's threads made the build 8x slower when the
-    machine was idle and up to 100x slower when other processes used the cores.
-    """
-    ctl = _openblas_thread_controls()
-    saved = [get() for get, _ in ctl]
-    for _, set_ in ctl:
-        set_(1)
-    try:
-        yield
-    finally:
-        for (_, set_), n in zip(ctl, saved):
-            set_(max(1, n))
-
-
 def build_model(scenario: ScenarioParams | None = None, substep: float = 5e-4) -> DamperModel:
     """Validate, assemble and discretise the model once for substep ``substep`` (s).
 
@@ -405,7 +351,7 @@ def build_model(scenario: ScenarioParams | None = None, substep: float = 5e-4) -
 
 @functools.lru_cache(maxsize=32)
 def _build(sc: ScenarioParams, h: float) -> DamperModel:
-    with _single_blas_thread():
+    with single_blas_thread():
         return _build_matrices(sc, h)
 
 

@@ -31,7 +31,7 @@ from damper_env.envs.semi_active import (
     make_config,
     max_excitation_amplitude,
 )
-from damper_env.physics import DivergenceError, core
+from damper_env.physics import DivergenceError, blas, core
 from damper_env.physics import model as model_mod
 from damper_env.physics.params import GRAVITY, ScenarioParams, check_real
 
@@ -230,7 +230,7 @@ def test_shared_exponentials_reproduce_the_old_build_to_round_off():
 def test_model_matrices_equal_the_old_build_path(monkeypatch):
     # the full build with the old _level_matrices (first level from the old path) against the new
     sc = ScenarioParams(damper=ScenarioParams().damper.__class__(mass=0.31))
-    with model_mod._single_blas_thread():
+    with blas.single_blas_thread():
         new = model_mod._build_matrices(sc, 5e-4)
     real = model_mod._level_matrices
 
@@ -251,7 +251,7 @@ def test_model_matrices_equal_the_old_build_path(monkeypatch):
         return [out[i] for i in range(levels + 1)]
 
     monkeypatch.setattr(model_mod, "_level_matrices", old_levels)
-    with model_mod._single_blas_thread():
+    with blas.single_blas_thread():
         old = model_mod._build_matrices(sc, 5e-4)
     monkeypatch.setattr(model_mod, "_level_matrices", real)
     for name in ("phi", "work_rows", "dissipation_forms"):
@@ -260,10 +260,10 @@ def test_model_matrices_equal_the_old_build_path(monkeypatch):
 
 
 def test_build_restores_the_blas_thread_counts():
-    ctl = model_mod._openblas_thread_controls()
+    ctl = blas.openblas_thread_controls()
     before = [get() for get, _ in ctl]
     model_mod.build_model(ScenarioParams(), 4e-4)
-    with model_mod._single_blas_thread():
+    with blas.single_blas_thread():
         assert all(get() == 1 for get, _ in ctl)
     assert [get() for get, _ in ctl] == before
 
