@@ -236,12 +236,10 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
         self._a[0] = min(1.0, max(-1.0, scalar_action(action)))
         sim = self.sim
         msq = sim.step(self._a)
-        vib = -0.5 * (msq[0, 2] + msq[0, 3]) / TIP_REF**2
-        eff = -sim.cfg.effort_weight * (self._a[0] - sim.last_action[0]) ** 2
-        reward = vib + eff
+        reward, vib, eff = sim.rewards(msq, self._a)
         sim.last_action[0] = self._a[0]
         obs, info = self._observe(sim.infos(msq, reward_vibration=vib, reward_effort=eff))
-        return obs, float(reward), False, False, info
+        return obs, float(reward[0]), False, False, info
 
     def _observe(self, infos: dict):
         """(observation, info) of the env now, from the batched ``infos``; draws a human frame."""
