@@ -350,7 +350,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
 
     def _observe(self, vib: float, eff: float, strs: float):
         """(observation, info) at the end of the cycle just run; draws a human frame."""
-        info = split_infos(self.sim.infos(reward_vibration=vib, reward_effort=eff, reward_stress=strs), 1)[0]
+        info = split_infos(self.sim.infos(reward_vibration=[vib], reward_effort=[eff], reward_stress=[strs]), 1)[0]
         del info["tip_amplitude_sq"]
         info["mean_square_tip"] = np.asarray(self._ms, float).copy()
         info["mean_square_root_stress"] = np.asarray(self._mss, float).copy()

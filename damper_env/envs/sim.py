@@ -90,6 +90,9 @@ def _obs_map(cfg: EnvConfig) -> tuple:
 
 def split_infos(batch: dict, n: int) -> list[dict]:
     """Per-env dicts of a batched info dict (1-D arrays to floats, rows to arrays; nested dicts too)."""
+    if n == 1:  # the single envs' path, every step: the same split, without the per-env lists
+        return [{k: split_infos(v, 1)[0] if isinstance(v, dict) else v.item() if v.ndim == 1 else v[0]
+                 for k, v in batch.items()}]
     keys, cols = list(batch), []
     for val in batch.values():
         if isinstance(val, dict):
@@ -210,9 +213,10 @@ class DamperSim:
 
     def rewards(self, msq: np.ndarray, actions: np.ndarray):
         """(reward (n,), vibration term (n,), effort term (n,)); see ``SemiActiveDamperEnv``, Rewards."""
-        vib = msq[:, 2:].sum(axis=1) * (-0.5 / TIP_REF**2)
+        vib = msq[:, 2] + msq[:, 3]  # A_L^2 + A_R^2, bit for bit msq[:, 2:].sum(axis=1)
+        vib *= -0.5 / TIP_REF**2
         if self.cfg.effort_weight == 0.0:
-            return vib, vib, np.zeros_like(vib)
+            return vib, vib, np.zeros(vib.shape[0])
         eff = -self.cfg.effort_weight * (actions - self.last_action) ** 2
         return vib + eff, vib, eff
 
@@ -238,7 +242,7 @@ class DamperSim:
         """The info of every env, batched (axis 0; ``split_infos`` gives one dict per env).
 
         ``msq``: the step's tip measures (``step``; default the last step's), ``reward_terms``:
-        ``reward_vibration=...`` etc., one value per env or one for all.
+        ``reward_vibration=...`` etc., each an array with one value per env (copied).
         """
         m = self.meas
         msq = self.msq if msq is None else msq
@@ -260,10 +264,10 @@ class DamperSim:
                 "material": m[:, MEAS.energy_material].copy(),
                 "stored": m[:, MEAS.energy_stored].copy(),
             },
-            **{k: np.full(self.n_env, v, dtype=float) for k, v in reward_terms.items()},
+            **{k: np.array(v, dtype=float) for k, v in reward_terms.items()},
         }
 
     def reset_infos(self) -> dict:
         """``infos`` of envs just reset: zero tip measures and reward terms."""
         n = self.n_env
-        return self.infos(np.zeros((n, 4)), reward_vibration=0.0, reward_effort=0.0)
+        return self.infos(np.zeros((n, 4)), reward_vibration=np.zeros(n), reward_effort=np.zeros(n))
