@@ -10,10 +10,15 @@ from gymnasium import spaces
 
 from ..physics.fields import MEAS
 from ..physics.params import check_real
-from ..physics.stress import STRESS_REF, root_dofs, root_stress, root_stress_coefficients  # noqa: F401
+from ..physics.stress import (  # root_stress*, STRESS_REF: moved to physics.stress; re-exported for existing imports
+    STRESS_REF,
+    root_dofs,
+    root_stress,
+    root_stress_coefficients,
+)
 from .actions import action_array, action_for_load
 from .config import TIP_REF, EnvConfig, _reset_options, make_config
-from .cycle import (  # noqa: F401  (cycle_weights moved to cycle; re-exported for existing imports)
+from .cycle import (  # cycle_weights: moved to cycle; re-exported for existing imports
     COL_STRESS,
     COL_TIME,
     COL_TIPS,
@@ -29,12 +34,11 @@ from .cycle import (  # noqa: F401  (cycle_weights moved to cycle; re-exported f
 from .render import RenderMixin
 from .sim import OBS_FREQUENCY, OBS_LOAD, DamperSim, obs_space, split_infos
 
-# root_stress, root_stress_coefficients and STRESS_REF moved to damper_env.physics.stress;
-# re-exported for existing imports
 __all__ = [
     "SemiActiveDamperCycleEnv",
     "root_stress_coefficients",
     "root_stress",
+    "STRESS_REF",
     "cycle_weights",
     "CONTROL_PERIOD",
     "HARMONICS_ALLOWED",

@@ -24,7 +24,7 @@ from .config import (
 
 __all__ = ["DamperSim", "obs_space", "split_infos", "OBS_FIELDS", "PRIVILEGED_FIELDS"]
 
-#: the 1 ms observation, entry by entry: the measurement (``core.MEAS_FIELDS``) each scales
+#: the 1 ms observation, entry by entry: the measurement (``fields.MEAS_FIELDS``) each scales
 OBS_FIELDS = ("relative_displacement", "relative_velocity", "tip_dynamic_left", "tip_dynamic_right", "radial_load",
               "phase_sin", "phase_cos", "excitation_frequency")
 #: the privileged extras that follow OBS_FIELDS with ``privileged=True``

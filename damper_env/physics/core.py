@@ -388,7 +388,7 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
             inward half-cycles of the tuned synchronous law; at 0.25 ms and finer it is
             mostly released, and the response converges: tip within 0.3 %, friction within
             1.5 %, ``benchmarks/dissipative_convergence.py``). The env therefore runs this
-            mode at a 0.125 ms substep (``semi_active.DISSIPATIVE_SUBSTEP``).
+            mode at a 0.125 ms substep (``damper_env.envs.config.DISSIPATIVE_SUBSTEP``).
 
     Returns:
         (tip_measures (n_env, 4), history or None): the mean over the substeps of
