@@ -7,7 +7,8 @@ actions (n,) in [-1, 1]. Observation columns: 0 platform relative displacement
 mapped to [-1, 1]).
 
 Passive designs are not controllers: they are the env with ``actuation="passive"`` and
-``damper_mass=m`` (see ``agents.evaluation``).
+``damper_mass=m`` (see ``agents.evaluation``). A trained SB3 model is ``PolicyController``
+(``agents.policies.sb3_policy`` as a controller).
 """
 
 from __future__ import annotations
@@ -18,6 +19,8 @@ import math
 import numpy as np
 
 from damper_env.physics.params import ScenarioParams
+
+from .policies import sb3_policy
 
 __all__ = [
     "Controller",
@@ -205,9 +208,7 @@ class PolicyController(Controller):
         self.obs_normalizer = obs_normalizer
 
     def __call__(self, obs):
-        if self.obs_normalizer is not None:
-            obs = self.obs_normalizer.normalize_obs(obs)
-        act, _ = self.model.predict(obs, deterministic=True)
+        act = sb3_policy(self.model, self.obs_normalizer)(obs)
         return np.asarray(act, dtype=np.float64).reshape(-1)
 
     def params(self) -> dict:

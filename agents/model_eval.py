@@ -1,251 +1,31 @@
-"""Trained models for the evaluation: discovery, checks, loading, and one design's evaluation.
+"""Deprecated path: trained models for the evaluation are ``agents.evaluation.models``; its
+names (and the old private spellings) stay importable from here."""
 
-Everything here is importable by Ray workers (``agents.parallel.run_tasks``); nothing
-imports torch at module import. Models are pickles: load only files you trust.
-"""
+from .evaluation.models import (  # noqa: F401
+    ALGOS,
+    PHYSICS_KEYS,
+    PROTOCOL_KEYS,
+    EvalError,
+    _complete,
+    _config_key,
+    _run_dir,
+    _seed,
+    agent_kwargs,
+    check_model_file,
+    check_spaces,
+    env_class,
+    evaluate_model,
+    find_models,
+    load_model,
+    load_run_config,
+    physics_identity,
+    physics_kwargs,
+    resolve_model_path,
+    run_design,
+    untrained_sac,
+)
 
-from __future__ import annotations
-
-import json
-from pathlib import Path
-
-import yaml
-
-ALGOS = ("sac", "td3", "ppo")
-#: env arguments that set the physics (and actuator) the baselines must share with the agents;
-#: the others (frequency draw, start, observation extras, feedforward) shape training only
-PHYSICS_KEYS = ("damper_mass", "excitation_amplitude", "n_elements", "actuation", "physics")
-#: env arguments that the evaluation protocol fixes for every design
-PROTOCOL_KEYS = ("excitation_frequency", "resonance_fraction", "start", "warmup")
-
-
-class EvalError(SystemExit):
-    """A user error, reported as one line before anything long runs."""
-
-    def __init__(self, msg: str):
-        super().__init__(f"error: {msg}")
-
-
-def _load_config(run_dir: Path) -> dict:
-    p = run_dir / "config.yml"
-    if not p.exists():
-        return {}
-    try:
-        data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as err:
-        raise EvalError(f"{p} is not valid YAML: {err}") from None
-    return data if isinstance(data, dict) else {}
-
-
-def _run_dir(path: Path) -> Path:
-    return path.parent.parent if path.parent.name == "best_model" else path.parent
-
-
-def _complete(run_dir: Path) -> bool:
-    """A run that finished its budget (not interrupted, not crashed mid-way)."""
-    c = _load_config(run_dir)
-    if c.get("interrupted") or c.get("failed"):
-        return False
-    done, total = c.get("timesteps_done"), c.get("total_timesteps")
-    return done is not None and (total is None or done >= total)
-
-
-def find_models(log_dir: Path, report=print) -> list[Path]:
-    """Newest batch of complete runs per algorithm under ``log_dir``: the newest run and
-    every other run of that algorithm with the same config apart from the seed. Runs that
-    were interrupted or did not finish are skipped, with a note."""
-    found = []
-    for algo in ALGOS:
-        runs = sorted((log_dir / algo).glob("*/model.zip"), key=lambda p: p.stat().st_mtime)
-        skipped = [r for r in runs if not _complete(r.parent)]
-        for r in skipped:
-            report(f"note: skipping {r.parent} (interrupted or unfinished; pass it with --models to evaluate it)")
-        runs = [r for r in runs if _complete(r.parent)]
-        if not runs:
-            continue
-        newest = runs[-1]
-        ref = _config_key(newest.parent)
-        seeds = {}
-        for r in runs:
-            if _config_key(r.parent) == ref:
-                seeds[_seed(r.parent)] = r  # later runs of the same seed win
-        for r in sorted(seeds.values()):
-            found.append(r)
-            best = r.parent / "best_model" / "best_model.zip"
-            if best.exists():
-                found.append(best)
-    return found
-
-
-def _config_key(run_dir: Path):
-    """The effective training configuration (the YAML's env_kwargs count once, merged into env_kwargs)."""
-    c = _load_config(run_dir)
-    key = {k: c.get(k) for k in ("algo", "env_id", "total_timesteps", "n_envs", "env_kwargs", "hyperparams")}
-    if isinstance(key["hyperparams"], dict):
-        key["hyperparams"] = {k: v for k, v in key["hyperparams"].items() if k != "env_kwargs"}
-    return json.dumps(key, sort_keys=True, default=str)
-
-
-def _seed(run_dir: Path):
-    return _load_config(run_dir).get("seed")
-
-
-def physics_kwargs(env_kwargs: dict) -> dict:
-    """The part of a run's env arguments that sets the physics the baselines must share."""
-    return {k: env_kwargs[k] for k in PHYSICS_KEYS if k in env_kwargs}
-
-
-def agent_kwargs(env_kwargs: dict) -> dict:
-    """A run's env arguments for the evaluation: all but those the protocol fixes."""
-    return {k: v for k, v in env_kwargs.items() if k not in PROTOCOL_KEYS}
-
-
-def physics_identity(env_kwargs: dict):
-    """What two physics configurations must share to be the same: the validated scenario
-    and the actuation mode (so that damper_mass=0.2 and no damper_mass compare equal)."""
-    from damper_env.envs.semi_active import make_config
-
-    try:
-        cfg = make_config(**physics_kwargs(env_kwargs))
-    except (TypeError, ValueError) as err:
-        raise EvalError(f"env_kwargs {physics_kwargs(env_kwargs)!r}: {err}") from None
-    return (cfg.scenario, cfg.actuation)
-
-
-def _resolve_model_path(p: Path) -> Path:
-    if p.is_dir():
-        p = p / "model.zip"
-    if not p.exists():
-        raise EvalError(f"--models: {p} does not exist (give model .zip files or run folders holding model.zip)")
-    return p
-
-
-def check_model_file(path: Path) -> dict:
-    """Cheap checks of a model file and its run, before anything long runs; returns the run's config."""
-    import zipfile
-
-    if not zipfile.is_zipfile(path):
-        raise EvalError(f"--models: {path} is not an SB3 model (not a zip file)")
-    with zipfile.ZipFile(path) as z:
-        names = set(z.namelist())
-        if "data" not in names or "policy.pth" not in names:
-            raise EvalError(f"--models: {path} is not an SB3 model zip (needs 'data' and 'policy.pth'; has "
-                            f"{sorted(names)[:5]})")
-    run_dir = _run_dir(path)
-    cfg = _load_config(run_dir)
-    algo = cfg.get("algo") or next((a for a in ALGOS if a in str(path).lower()), None)
-    if algo not in ALGOS:
-        raise EvalError(f"--models: cannot tell the algorithm of {path}; it needs the config.yml of its run beside it")
-    cfg = dict(cfg, algo=algo)
-    return cfg
-
-
-def load_model(path: Path, cfg: dict | None = None):
-    """(model, algo, config, VecNormalize or None) of a model file; raises EvalError on a bad file."""
-    from agents.training import algo_class
-
-    path = _resolve_model_path(Path(path))
-    cfg = cfg if cfg is not None else check_model_file(path)
-    algo = cfg["algo"]
-    try:
-        model = algo_class(algo).load(str(path), device="cpu")
-    except Exception as err:  # noqa: BLE001  a corrupt or foreign zip: report it in one line
-        raise EvalError(f"--models: {path} does not load as a {algo.upper()} model: {type(err).__name__}: {err}") from None
-    norm = None
-    vn_path = _run_dir(path) / "vecnormalize.pkl"
-    if vn_path.exists():
-        import pickle
-
-        with open(vn_path, "rb") as fh:
-            norm = pickle.load(fh)  # noqa: S301  trusted files only (README)
-        norm.training = False
-    return model, algo, cfg, norm
-
-
-def env_class(env_id: str | None):
-    """The env class of a run's ``env_id`` (None: the 1 ms env of runs made before --env existed)."""
-    import damper_env
-    from damper_env.envs.semi_active import SemiActiveDamperEnv
-
-    if env_id in (None, damper_env.ENV_ID):
-        return SemiActiveDamperEnv
-    if env_id == getattr(damper_env, "CYCLE_ENV_ID", None):
-        from damper_env.envs.per_cycle import SemiActiveDamperCycleEnv
-
-        return SemiActiveDamperCycleEnv
-    raise EvalError(f"env_id {env_id!r} of a run is not one of {list(getattr(damper_env, 'ENV_IDS', [damper_env.ENV_ID]))}")
-
-
-def _check_spaces(path, model, env_kwargs, env_id=None):
-    try:
-        env = env_class(env_id)(**agent_kwargs(env_kwargs))
-    except (TypeError, ValueError) as err:
-        raise EvalError(f"--models: {path}: its run's env_kwargs {env_kwargs!r} are refused by the env: {err}") from None
-    if model.observation_space.shape != env.observation_space.shape:
-        raise EvalError(f"--models: {path} expects observations of shape {model.observation_space.shape}, but its "
-                        f"env gives {env.observation_space.shape} (env_kwargs {env_kwargs!r})")
-    if model.action_space.shape != env.action_space.shape:
-        raise EvalError(f"--models: {path} acts with shape {model.action_space.shape}, the env takes "
-                        f"{env.action_space.shape}")
-
-
-def _untrained_sac(cfg: dict, seed: int):
-    """The initial policy of the SAC run with config ``cfg`` and ``seed``: the same
-    hyperparameters, env arguments and seeding as its ``train.py`` run, no learning."""
-    from agents.training import build_model, load_hyperparams, make_envs
-
-    env_kwargs = cfg.get("env_kwargs") or {}
-    hp = cfg.get("hyperparams")
-    if not isinstance(hp, dict):
-        hp = load_hyperparams("sac", {})
-    env_id = cfg.get("env_id") or "damper_env/SemiActiveDamper-v0"
-    venv, _ = make_envs(int(cfg.get("n_envs") or hp.get("n_envs", 1)), seed, env_kwargs, cfg.get("vec_env", "native"),
-                        env_id=env_id)
-    return build_model("sac", venv, seed, hp)
-
-
-
-
-def evaluate_model(path: str, freqs, in_band, settings, name: str, untrained: bool = False):
-    """Frequency response of the model at ``path`` (or, with ``untrained``, of its run's
-    initial policy) in the env it was trained on, with its run's env arguments and its
-    ``vecnormalize.pkl`` if any. A module-level function, so that Ray workers can run it."""
-    import torch
-
-    torch.set_num_threads(1)
-    path = Path(path)
-    cfg = check_model_file(path)
-    model, algo, cfg, norm = load_model(path, cfg)
-    if untrained:
-        model = _untrained_sac(cfg, cfg.get("seed"))
-    env_kwargs = agent_kwargs(cfg.get("env_kwargs") or {})
-    env_id = cfg.get("env_id")
-    if env_class(env_id).__name__ == "SemiActiveDamperCycleEnv":
-        from .cycle_eval import evaluate_cycle_policy, sb3_policy
-
-        fr = evaluate_cycle_policy(sb3_policy(model, norm), freqs, in_band, settings, env_kwargs, name=name)
-    else:
-        from .controllers import PolicyController
-        from .evaluation import evaluate_controller
-
-        fr = evaluate_controller(PolicyController(model, name, norm), freqs, in_band, settings, env_kwargs)
-    fr.name = name
-    fr.params = {"model": (f"untrained initial policy of {path}" if untrained else str(path)), "algo": algo,
-                 "seed": cfg.get("seed"), "env_id": env_id or "damper_env/SemiActiveDamper-v0",
-                 "vecnormalize": norm is not None}
-    return fr
-
-
-def run_design(kind: str, **kw):
-    """One independent evaluation, by kind: 'passive' (``evaluate_passive``), 'controller'
-    (``evaluate_controller``) or 'model' (``evaluate_model``); the unit of work that
-    ``evaluate.py`` runs in process or spreads over Ray."""
-    from .evaluation import evaluate_controller, evaluate_passive
-
-    if kind == "passive":
-        return evaluate_passive(**kw)
-    if kind == "controller":
-        return evaluate_controller(**kw)
-    if kind == "model":
-        return evaluate_model(**kw)
-    raise ValueError(f"kind={kind!r} must be 'passive', 'controller' or 'model'")
+_load_config = load_run_config
+_resolve_model_path = resolve_model_path
+_check_spaces = check_spaces
+_untrained_sac = untrained_sac
