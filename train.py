@@ -36,21 +36,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from agents.training import (  # noqa: F401  (re-exported: older code imports them from train)
-    ALGOS,
-    DEFAULT_ENV_ID,
-    HYPER_DIR,
-    MAX_SEED,
-    ConfigError,
-    build_model,
-    build_model_kwargs,
-    load_hyperparams,
-    make_envs,
-    parse_kv,
-)
-from agents.training import algo_class as _algo_class  # noqa: F401
-
-ENV_ID = DEFAULT_ENV_ID
+from agents.training import ALGOS, DEFAULT_ENV_ID, MAX_SEED, ConfigError, parse_kv
+from damper_env import ENV_ID
 
 
 def _int_at_least(low: int, high: int | None = None):
@@ -104,7 +91,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--algo", choices=ALGOS, default="sac", help="the SB3 algorithm")
     ap.add_argument("--env", choices=env_ids(), default=None,
                     help=f"env id to train on; also the key of the hyperparameter YAML entry (None: {DEFAULT_ENV_ID} "
-                         "for the algorithms whose YAML has it, sac; else the 1 ms damper_env/SemiActiveDamper-v0)")
+                         f"for the algorithms whose YAML has it, sac; else the 1 ms {ENV_ID})")
     seeds = ap.add_mutually_exclusive_group()
     seeds.add_argument("--seed", type=_int_at_least(0, MAX_SEED), default=0,
                        help="seed of the run (in-process, no Ray)")
@@ -136,41 +123,65 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
-def main(argv=None):
-    """A single run returns its run folder; ``--seeds`` returns the summary dict (or exits 1 / 130)."""
+def run_kwargs(args, argv) -> dict:
+    """The keyword arguments of ``agents.training.train_one`` (all but the seed) from the flags."""
+    return dict(algo=args.algo, env_id=args.env, total_timesteps=args.total_timesteps, n_envs=args.n_envs,
+                log_dir=args.log_dir, env_kwargs=parse_kv(args.env_kwargs, "--env-kwargs"),
+                hyperparams=parse_kv(args.hyperparams, "--hyperparams"), device=args.device,
+                eval_freq=args.eval_freq, eval_episodes=args.eval_episodes,
+                checkpoint_freq=args.checkpoint_freq, vec_env=args.vec_env, threads=args.threads,
+                progress=not args.no_progress,
+                command=[sys.argv[0], *argv] if argv is not None else list(sys.argv))
+
+
+def train_single(seed: int, kwargs: dict):
+    """One seed in process; Ctrl-C (after the model is saved) exits 130."""
     from agents import training
 
-    ap = build_parser()
-    args = ap.parse_args(argv)
-    if args.env is None:
-        args.env = training.default_env_for(args.algo)
-    if args.seeds is None and args.ray_address is not None:
-        ap.error("--ray-address goes with --seeds (a single --seed runs in-process)")
     try:
-        kwargs = dict(algo=args.algo, env_id=args.env, total_timesteps=args.total_timesteps, n_envs=args.n_envs,
-                      log_dir=args.log_dir, env_kwargs=parse_kv(args.env_kwargs, "--env-kwargs"),
-                      hyperparams=parse_kv(args.hyperparams, "--hyperparams"), device=args.device,
-                      eval_freq=args.eval_freq, eval_episodes=args.eval_episodes,
-                      checkpoint_freq=args.checkpoint_freq, vec_env=args.vec_env, threads=args.threads,
-                      progress=not args.no_progress,
-                      command=[sys.argv[0], *argv] if argv is not None else list(sys.argv))
-        if args.seeds is None:
-            try:
-                return training.train_one(seed=args.seed, **kwargs)
-            except KeyboardInterrupt:
-                raise SystemExit(130) from None
-        seeds = [s for token in args.seeds for s in token]
-        dup = sorted({s for s in seeds if seeds.count(s) > 1})
-        if dup:
-            ap.error(f"--seeds: seed {dup[0]} is given more than once")
-        summary = training.train_many(seeds, address=args.ray_address, cpus_per_seed=args.cpus_per_seed, **kwargs)
-    except ConfigError as err:
-        raise SystemExit(f"error: {err}") from None
+        return training.train_one(seed=seed, **kwargs)
+    except KeyboardInterrupt:
+        raise SystemExit(130) from None
+
+
+def train_seeds(ap, args, kwargs: dict) -> dict:
+    """Every seed of ``--seeds`` as a Ray task; the summary. A seed given twice is refused."""
+    from agents import training
+
+    seeds = [s for token in args.seeds for s in token]
+    dup = sorted({s for s in seeds if seeds.count(s) > 1})
+    if dup:
+        ap.error(f"--seeds: seed {dup[0]} is given more than once")
+    return training.train_many(seeds, address=args.ray_address, cpus_per_seed=args.cpus_per_seed, **kwargs)
+
+
+def exit_for(summary: dict) -> None:
+    """Exit 130 if a seed was interrupted, 1 if one failed."""
     statuses = {e["status"] for e in summary["seeds"]}
     if "interrupted" in statuses:
         raise SystemExit(130)
     if "failed" in statuses:
         raise SystemExit(1)
+
+
+def main(argv=None):
+    """A single run returns its run folder; ``--seeds`` returns the summary dict (or exits 1 / 130)."""
+    from agents.training import default_env_for
+
+    ap = build_parser()
+    args = ap.parse_args(argv)
+    if args.env is None:
+        args.env = default_env_for(args.algo)
+    if args.seeds is None and args.ray_address is not None:
+        ap.error("--ray-address goes with --seeds (a single --seed runs in-process)")
+    try:
+        kwargs = run_kwargs(args, argv)
+        if args.seeds is None:
+            return train_single(args.seed, kwargs)
+        summary = train_seeds(ap, args, kwargs)
+    except ConfigError as err:
+        raise SystemExit(f"error: {err}") from None
+    exit_for(summary)
     return summary
 
 

@@ -9,43 +9,44 @@
 * ``report``: rows against the passive optimum, the IQM of seed groups, summary files.
 
 The names below were those of the module ``agents.evaluation`` before it became this
-package; they stay importable from here.
+package; they stay importable from here. They are loaded on first use, so that importing
+``agents.evaluation.models`` (what ``evaluate.py`` checks its flags with) stays light:
+the rollouts import the env, and with it SB3 and torch.
 """
 
-from .baselines import combine_oracle, combine_per_frequency, oracle_loads, passive_sweep, scheduled_oracle
-from .protocol import (
-    PASSIVE_MASSES,
-    EvalSettings,
-    FrequencyResponse,
-    centrifugal_load_per_kg,
-    frequency_grid,
-    scenario_for,
-)
-from .rollouts import (
-    RUNNERS,
-    evaluate_controller,
-    evaluate_cycle_policy,
-    evaluate_passive,
-    evaluate_policy,
-    run_frequency_response,
-)
+import importlib
 
-__all__ = [
-    "EvalSettings",
-    "FrequencyResponse",
-    "frequency_grid",
-    "evaluate_controller",
-    "evaluate_passive",
-    "passive_sweep",
-    "scheduled_oracle",
-    "PASSIVE_MASSES",
-    "scenario_for",
-    "centrifugal_load_per_kg",
-    "oracle_loads",
-    "combine_oracle",
-    "combine_per_frequency",
-    "run_frequency_response",
-    "evaluate_cycle_policy",
-    "evaluate_policy",
-    "RUNNERS",
-]
+#: where each name of this package lives
+_EXPORTS = {
+    "EvalSettings": "protocol",
+    "FrequencyResponse": "protocol",
+    "frequency_grid": "protocol",
+    "PASSIVE_MASSES": "protocol",
+    "scenario_for": "protocol",
+    "centrifugal_load_per_kg": "protocol",
+    "evaluate_controller": "rollouts",
+    "evaluate_passive": "rollouts",
+    "run_frequency_response": "rollouts",
+    "evaluate_cycle_policy": "rollouts",
+    "evaluate_policy": "rollouts",
+    "RUNNERS": "rollouts",
+    "passive_sweep": "baselines",
+    "scheduled_oracle": "baselines",
+    "oracle_loads": "baselines",
+    "combine_oracle": "baselines",
+    "combine_per_frequency": "baselines",
+}
+
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name: str):
+    if name not in _EXPORTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_EXPORTS))

@@ -13,7 +13,7 @@ import yaml
 
 from damper_env import ENV_ID, ENV_IDS
 
-from ..training import ALGOS
+from ..training.hyperparams import ALGOS, algo_class
 
 __all__ = ["ALGOS", "PHYSICS_KEYS", "PROTOCOL_KEYS", "EvalError", "find_models", "physics_kwargs", "agent_kwargs",
            "physics_identity", "resolve_model_path", "check_model_file", "load_model", "env_class", "check_spaces",
@@ -150,8 +150,6 @@ def check_model_file(path: Path) -> dict:
 
 def load_model(path: Path, cfg: dict | None = None):
     """(model, algo, config, VecNormalize or None) of a model file; raises EvalError on a bad file."""
-    from agents.training import algo_class
-
     path = resolve_model_path(Path(path))
     cfg = cfg if cfg is not None else check_model_file(path)
     algo = cfg["algo"]
@@ -198,7 +196,7 @@ def check_spaces(path, model, env_kwargs, env_id=None):
 def untrained_sac(cfg: dict, seed: int):
     """The initial policy of the SAC run with config ``cfg`` and ``seed``: the same
     hyperparameters, env arguments and seeding as its ``train.py`` run, no learning."""
-    from agents.training import build_model, load_hyperparams, make_envs
+    from ..training import build_model, load_hyperparams, make_envs
 
     env_kwargs = cfg.get("env_kwargs") or {}
     hp = cfg.get("hyperparams")

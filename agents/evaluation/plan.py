@@ -15,7 +15,7 @@ import numpy as np
 
 from damper_env import CYCLE_ENV_ID, ENV_ID
 
-from ..training import DEFAULT_ENV_ID, short_env_name
+from ..training.envs import DEFAULT_ENV_ID, short_env_name
 from .baselines import combine_oracle, combine_per_frequency, oracle_loads
 from .models import EvalError, physics_identity, run_design
 from .protocol import PASSIVE_MASSES, EvalSettings, centrifugal_load_per_kg, frequency_grid, scenario_for

@@ -21,6 +21,8 @@ sys.path.insert(0, str(ROOT))
 
 import evaluate  # noqa: E402
 import train  # noqa: E402
+from agents.evaluation import models  # noqa: E402
+from agents.evaluation.report import iqm_summary  # noqa: E402
 
 FAST = ["--total-timesteps", "300", "--no-progress", "--eval-freq", "100000", "--eval-episodes", "1",
         "--checkpoint-freq", "100000", "--hyperparams", "learning_starts=100", "batch_size=32", "--n-envs", "1"]
@@ -78,9 +80,9 @@ def test_models_of_different_physics_are_refused_together(tmp_path, run_dir):
 
 
 def test_same_physics_spelled_differently_is_one_physics(run_dir):
-    a = evaluate.physics_identity({"damper_mass": 0.2, "resonance_fraction": 0.5})
-    assert a == evaluate.physics_identity({})
-    assert a != evaluate.physics_identity({"excitation_amplitude": 60.0})
+    a = models.physics_identity({"damper_mass": 0.2, "resonance_fraction": 0.5})
+    assert a == models.physics_identity({})
+    assert a != models.physics_identity({"excitation_amplitude": 60.0})
 
 
 def test_env_kwargs_that_contradict_the_models_are_refused(tmp_path, run_dir):
@@ -95,7 +97,7 @@ def test_interrupted_runs_are_skipped_by_discovery_with_a_note(tmp_path, run_dir
     shutil.copytree(run_dir, logs / "sac" / "stopped")
     _edit_config(logs / "sac" / "stopped", interrupted=True)
     notes = []
-    found = evaluate.find_models(logs, report=notes.append)
+    found = models.find_models(logs, report=notes.append)
     assert [p.parent.name for p in found] == ["done"]
     assert any("stopped" in n and "interrupted" in n for n in notes)
 
@@ -108,13 +110,13 @@ def test_untrained_policy_is_the_runs_initial_policy(tmp_path):
     run = Path(train.main(["--algo", "sac", "--seed", "5", "--log-dir", str(tmp_path), "--total-timesteps", "50",
                            "--no-progress", "--eval-freq", "100000", "--checkpoint-freq", "100000", "--n-envs", "1",
                            "--hyperparams", "learning_starts=1000", "batch_size=32"]))
-    saved = evaluate.load_model(run)[0]
+    saved = models.load_model(run)[0]
     cfg = yaml.safe_load((run / "config.yml").read_text())
-    fresh = evaluate._untrained_sac(cfg, 5)
+    fresh = models.untrained_sac(cfg, 5)
     a, b = saved.policy.state_dict(), fresh.policy.state_dict()
     assert a.keys() == b.keys()
     assert all(torch.equal(a[k], b[k]) for k in a if "actor" in k)
-    other = evaluate._untrained_sac(cfg, 6).policy.state_dict()
+    other = models.untrained_sac(cfg, 6).policy.state_dict()
     assert not all(torch.equal(a[k], other[k]) for k in a if "actor" in k)
 
 
@@ -124,7 +126,7 @@ def test_vecnormalize_statistics_are_applied(tmp_path):
     run = _train(tmp_path, 1, "--env", "damper_env/SemiActiveDamper-v0", "--hyperparams", "learning_starts=100",
                  "batch_size=32", "normalize=True")
     assert (run / "vecnormalize.pkl").exists()
-    model, _, _, norm = evaluate.load_model(run)
+    model, _, _, norm = models.load_model(run)
     assert norm is not None and not norm.training
     obs = np.random.default_rng(0).normal(size=(4, 8)).astype(np.float32)
     want = model.predict(norm.normalize_obs(obs), deterministic=True)[0].reshape(-1)
@@ -208,7 +210,7 @@ def test_summary_band_peaks_recomputed_from_info(tmp_path, run_dir):
 
 
 def test_iqm_summary_against_hand_values():
-    s = evaluate.iqm_summary([1.0, 2.0, 3.0, 4.0, 100.0, -50.0, 0.0, 5.0])
+    s = iqm_summary([1.0, 2.0, 3.0, 4.0, 100.0, -50.0, 0.0, 5.0])
     # sorted: -50 0 1 2 3 4 5 100; the middle half is 1 2 3 4
     assert s["iqm"] == pytest.approx(2.5)
     assert s["worst"] == 100.0
@@ -245,10 +247,10 @@ def test_per_cycle_model_is_evaluated_in_its_own_env(tmp_path):
     from agents.evaluation import EvalSettings, frequency_grid
 
     cfg = yaml.safe_load((run / "config.yml").read_text())
-    model = evaluate._untrained_sac(cfg, 0)
+    model = models.untrained_sac(cfg, 0)
     f, b = frequency_grid(quick=True)
     fr = evaluate_cycle_policy(sb3_policy(model), f, b, EvalSettings.quick_settings(),
-                               evaluate.agent_kwargs(cfg["env_kwargs"]))
+                               models.agent_kwargs(cfg["env_kwargs"]))
     untrained = [r for n, r in rows.items() if n.startswith("untrained_sac") and n.endswith("seed0")][0]
     assert untrained["band_peak_tip_amplitude_m"] == pytest.approx(fr.band_peak, rel=1e-12)
 
@@ -301,7 +303,7 @@ def test_pareto_with_an_unreadable_summary_is_refused_first(tmp_path):
     bad = tmp_path / "summary.json"
     bad.write_text("{not json")
     t0 = time.perf_counter()
-    with pytest.raises(evaluate.EvalError, match=r"--pareto-with .*summary.json: not a readable"):
+    with pytest.raises(models.EvalError, match=r"--pareto-with .*summary.json: not a readable"):
         evaluate.main(["--quick", "--log-dir", str(tmp_path / "none"), "--out", str(tmp_path / "o"),
                        "--pareto-with", str(bad)])
     assert time.perf_counter() - t0 < 5.0

@@ -114,7 +114,9 @@ def test_two_seeds_on_ray_write_run_folders_identical_to_in_process_runs(ray_loc
 
 
 def test_a_failing_seed_is_reported_while_the_other_finishes(ray_local, tmp_path, monkeypatch):
-    monkeypatch.setattr(training, "SEED_TASK", fail_seed_1)
+    from agents.training import seeds
+
+    monkeypatch.setattr(seeds, "SEED_TASK", fail_seed_1)
     with pytest.raises(SystemExit) as exc:
         train.main(["--seeds", "0", "1", "--log-dir", str(tmp_path), *TINY])
     assert exc.value.code == 1

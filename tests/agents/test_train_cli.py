@@ -16,6 +16,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
+import damper_env  # noqa: E402
 import train  # noqa: E402
 from agents import training  # noqa: E402
 
@@ -149,15 +150,13 @@ def test_help_shows_every_default_and_the_ray_flags(capsys):
 
 
 def test_env_ids_and_the_default_env():
-    import damper_env
-
     assert training.DEFAULT_ENV_ID == "damper_env/SemiActiveDamperCycle-v0"
     assert training.DEFAULT_ENV_ID in training.env_ids()
     # SAC has hyperparameters for the per-cycle env; TD3 and PPO fall back to the 1 ms env
     assert training.default_env_for("sac") == training.DEFAULT_ENV_ID
-    assert training.default_env_for("td3") == training.default_env_for("ppo") == training.ENV_1MS
+    assert training.default_env_for("td3") == training.default_env_for("ppo") == damper_env.ENV_ID
     assert training.env_ids() == tuple(getattr(damper_env, "ENV_IDS", (damper_env.ENV_ID,)))
-    assert training.short_env_name(training.ENV_1MS) == "SemiActiveDamper-v0"
+    assert training.short_env_name(damper_env.ENV_ID) == "SemiActiveDamper-v0"
 
 
 def test_make_envs_uses_make_vec_env_with_a_monitor_for_other_env_ids(tmp_path):
@@ -174,7 +173,7 @@ def test_make_envs_uses_make_vec_env_with_a_monitor_for_other_env_ids(tmp_path):
     venv.close()
     lines = (tmp_path / "monitor.csv").read_text().splitlines()
     assert len(lines) >= 4  # the header lines, then one row per finished episode
-    native, _ = training.make_envs(1, 0, {"warmup": 0.05}, "native", env_id=training.ENV_1MS)
+    native, _ = training.make_envs(1, 0, {"warmup": 0.05}, "native", env_id=damper_env.ENV_ID)
     assert isinstance(native, SB3VecEnv)
 
 
@@ -195,7 +194,7 @@ def test_untrained_model_builder_matches_the_start_of_a_run(tmp_path):
 
 @pytest.mark.smoke
 def test_config_records_command_git_and_versions(tmp_path):
-    argv = ["--log-dir", str(tmp_path), "--env", training.ENV_1MS, *TINY, "--env-kwargs", "warmup=0.05",
+    argv = ["--log-dir", str(tmp_path), "--env", damper_env.ENV_ID, *TINY, "--env-kwargs", "warmup=0.05",
             "privileged=false"]
     run = train.main(argv)
     cfg = yaml.safe_load((run / "config.yml").read_text())

@@ -17,6 +17,7 @@ sys.path.insert(0, str(ROOT))
 import evaluate  # noqa: E402
 import train  # noqa: E402
 from agents import training  # noqa: E402
+from agents.evaluation.models import find_models, load_model  # noqa: E402
 
 FAST = ["--total-timesteps", "300", "--no-progress", "--eval-freq", "200", "--eval-episodes", "1",
         "--checkpoint-freq", "200", "--env-kwargs", "warmup=0.05"]
@@ -45,7 +46,7 @@ def test_each_algorithm_trains_300_steps_and_saves(tmp_path, algo):
     assert cfg["env_kwargs"] == {**yml[env_id].get("env_kwargs", {}), "warmup": 0.05}
     assert any((run / "checkpoints").glob("*.zip"))
     assert any((run / "tb").rglob("events.out.tfevents*"))
-    model, found_algo, _, norm = evaluate.load_model(run)
+    model, found_algo, _, norm = load_model(run)
     assert norm is None  # no VecNormalize in this config
     assert found_algo == algo
     n_obs, n_act = model.observation_space.shape[0], model.action_space.shape[0]
@@ -65,9 +66,9 @@ def test_env_kwargs_flag_overrides_the_yaml(tmp_path):
 def test_seeded_run_is_reproducible(tmp_path):
     import torch
 
-    a = evaluate.load_model(_train(tmp_path / "a", "sac", seed=3))[0]
-    b = evaluate.load_model(_train(tmp_path / "b", "sac", seed=3))[0]
-    c = evaluate.load_model(_train(tmp_path / "c", "sac", seed=4))[0]
+    a = load_model(_train(tmp_path / "a", "sac", seed=3))[0]
+    b = load_model(_train(tmp_path / "b", "sac", seed=3))[0]
+    c = load_model(_train(tmp_path / "c", "sac", seed=4))[0]
     pa, pb, pc = (dict(m.policy.state_dict()) for m in (a, b, c))
     assert all(torch.equal(pa[k], pb[k]) for k in pa)
     assert not all(torch.equal(pa[k], pc[k]) for k in pa)
@@ -141,7 +142,7 @@ def test_find_models_takes_the_newest_batch_of_one_config(tmp_path):
     run("a_cli", 0, {"resonance_fraction": 0.5}, hp, 2.0)
     run("b_cli", 1, {"resonance_fraction": 0.5}, hp, 3.0)
     run("c_yaml", 1, {"resonance_fraction": 0.5}, {**hp, "env_kwargs": {"resonance_fraction": 0.5}}, 4.0)
-    found = evaluate.find_models(tmp_path)
+    found = find_models(tmp_path)
     names = sorted({p.parent.name if p.name == "model.zip" else p.parent.parent.name for p in found})
     assert names == ["a_cli", "c_yaml"]  # seed 1: the later run wins
     assert len(found) == 4  # each with its best checkpoint

@@ -1,0 +1,58 @@
+"""The SB3 model of a training run, and the budget it actually runs."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .hyperparams import ConfigError, algo_class, build_model_kwargs, check_hyperparams
+
+__all__ = ["build_model", "budget_that_runs", "callback_frequencies"]
+
+
+def build_model(algo: str, venv, seed: int, hp: dict, device: str = "cpu", tensorboard_log: str | None = None):
+    """The SB3 model of a training run, untrained: ``set_random_seed(seed)``, then the constructor.
+
+    Same hyperparameters, seeding and constructor call as ``train.py --algo ALGO --seed SEED``
+    (``hp`` as returned by :func:`load_hyperparams`). Bad hyperparameters raise :class:`ConfigError`.
+    """
+    from stable_baselines3.common.utils import set_random_seed
+
+    check_hyperparams(algo, hp)
+    cls = algo_class(algo)
+    kw = build_model_kwargs(algo, hp, n_actions=int(np.prod(venv.action_space.shape)))
+    set_random_seed(seed)
+    try:
+        return cls(hp.get("policy", "MlpPolicy"), venv, seed=seed, device=device, tensorboard_log=tensorboard_log,
+                   verbose=0, **kw)
+    except (TypeError, ValueError, AssertionError, KeyError) as err:
+        msg = " ".join(str(err).split())
+        raise ConfigError(f"SB3 refused the {algo} hyperparameters: {type(err).__name__}: {msg}") from None
+
+
+def budget_that_runs(model, total_timesteps: int) -> int:
+    """The timesteps that ``model.learn(total_timesteps)`` actually runs: SB3 stops only
+    between rollouts, so the budget is rounded up to whole rollouts. PPO collects
+    ``n_steps`` vector steps per rollout (n_envs x n_steps timesteps); SAC and TD3 collect
+    ``train_freq`` vector steps per rollout (with a ``train_freq`` in episodes, at least one)."""
+    from stable_baselines3.common.on_policy_algorithm import OnPolicyAlgorithm
+    from stable_baselines3.common.type_aliases import TrainFrequencyUnit
+
+    if isinstance(model, OnPolicyAlgorithm):
+        vec_steps = model.n_steps
+    else:
+        tf = model.train_freq
+        vec_steps = tf.frequency if tf.unit == TrainFrequencyUnit.STEP else 1
+    chunk = int(model.n_envs) * int(vec_steps)
+    return int(math.ceil(total_timesteps / chunk) * chunk)
+
+
+def callback_frequencies(budget: int, eval_freq: int | None = None, checkpoint_freq: int | None = None):
+    """(eval_freq, checkpoint_freq) in timesteps: the given ones, else 20 evaluations and
+    10 checkpoints over ``budget`` (the budget that runs: :func:`budget_that_runs`)."""
+    if eval_freq is None:  # 20 evaluations over the run: 20k steps for the 400k-step 1 ms default
+        eval_freq = max(1, budget // 20)
+    if checkpoint_freq is None:
+        checkpoint_freq = max(1, budget // 10)
+    return eval_freq, checkpoint_freq
