@@ -36,7 +36,7 @@ from .hyperparams import (
     load_hyperparams,
     parse_kv,
 )
-from .model import budget_that_runs, build_model, callback_frequencies
+from .model import budget_that_runs, build_model, callback_frequencies, rollout_size
 from .plotting import plot_learning_curve
 from .provenance import git_state, versions
 from .run import TrainingInterrupted, TrainingRun, check_config, train_one
@@ -46,6 +46,6 @@ __all__ = [
     "ALGOS", "DEFAULT_ENV_ID", "HYPER_DIR", "EVAL_SEED_OFFSET", "MAX_SEED", "ConfigError", "TrainingInterrupted",
     "TrainingRun", "env_ids", "short_env_name", "parse_kv", "algo_class", "default_env_for", "load_hyperparams",
     "check_hyperparams", "build_model_kwargs", "make_envs", "passive_eval_return", "plot_learning_curve",
-    "build_model", "budget_that_runs", "callback_frequencies", "versions", "git_state", "check_config", "train_one",
+    "build_model", "rollout_size", "budget_that_runs", "callback_frequencies", "versions", "git_state", "check_config", "train_one",
     "train_many", "train_seed_task",
 ]

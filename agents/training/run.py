@@ -27,7 +27,7 @@ import yaml
 from .baseline import passive_eval_return
 from .envs import DEFAULT_ENV_ID, EVAL_SEED_OFFSET, env_ids, make_envs, short_env_name
 from .hyperparams import ConfigError, check_hyperparams, load_hyperparams
-from .model import budget_that_runs, build_model, callback_frequencies
+from .model import budget_that_runs, build_model, callback_frequencies, rollout_size
 from .plotting import plot_learning_curve
 from .provenance import git_state, versions
 
@@ -60,7 +60,7 @@ def _resolve(algo, env_id, total_timesteps, n_envs, env_kwargs, hyperparams):
     hp = load_hyperparams(algo, hyperparams or {}, env_id=env_id)
     check_hyperparams(algo, hp)
     yaml_env_kwargs = hp.get("env_kwargs") or {}
-    # as in rl-zoo: env_kwargs of the YAML, then --env-kwargs on top
+    # env_kwargs of the YAML, then --env-kwargs on top (merged; rl-zoo's --env-kwargs replaces the YAML's)
     env_kwargs = {**yaml_env_kwargs, **(env_kwargs or {})}
     n_envs = int(hp.get("n_envs", 1)) if n_envs is None else n_envs
     if not _is_int(n_envs) or n_envs < 1:
@@ -179,7 +179,7 @@ class TrainingRun:
         venv, monitor = _make_train_env(self.n_envs, self.seed, self.env_kwargs, self.vec_env, self.env_id)
         probe = build_model(self.algo, venv, self.seed, self.hp, device=self.device)  # validates on the real env
         self.budget = budget_that_runs(probe, self.total)
-        self.eval_freq, self.checkpoint_freq = callback_frequencies(self.budget, self.eval_freq,
+        self.eval_freq, self.checkpoint_freq = callback_frequencies(self.budget, rollout_size(probe), self.eval_freq,
                                                                     self.checkpoint_freq)
         del probe  # the run builds its own model, after the envs (same seeding as before)
         self.run_dir = _new_run_dir(self.log_dir, self.algo, f"{short_env_name(self.env_id)}_seed{self.seed}_{self.stamp}")

@@ -49,10 +49,26 @@ def test_missing_model_fails_within_seconds(tmp_path):
     t = time.time()
     res = subprocess.run([sys.executable, str(ROOT / "evaluate.py"), "--models", str(tmp_path / "nope.zip"),
                           "--out", str(tmp_path / "out")], capture_output=True, text=True, timeout=120)
-    assert res.returncode != 0
-    assert "nope.zip does not exist" in res.stderr
+    assert res.returncode == 1  # the exit code of a user error, as before EvalError became an ordinary exception
+    assert res.stderr.strip().startswith("error: --models:") and "nope.zip does not exist" in res.stderr
+    assert "Traceback" not in res.stderr
     assert time.time() - t < 60  # the baselines (minutes) never started
     assert not (tmp_path / "out").exists()
+
+
+def test_eval_error_is_an_ordinary_exception_that_a_task_reports(tmp_path):
+    """EvalError is raised inside Ray tasks (a bad model file found by a worker), whose runner
+    catches ``Exception``: it must be one, and the task reported 'failed' with its message."""
+    from agents import parallel
+    from agents.evaluation import EvalSettings, frequency_grid
+
+    assert issubclass(models.EvalError, ValueError) and not issubclass(models.EvalError, SystemExit)
+    f, b = frequency_grid(quick=True)
+    kw = {"kind": "model", "path": str(tmp_path / "nope.zip"), "name": "x", "freqs": f, "in_band": b,
+          "settings": EvalSettings.quick_settings()}
+    r = parallel._call(models.run_design, kw, "model:x")
+    assert r.status == "failed" and r.value is None
+    assert "EvalError: --models:" in r.error and "nope.zip is not an SB3 model" in r.error
 
 
 def test_corrupt_model_is_refused_before_the_baselines(tmp_path):
@@ -207,6 +223,9 @@ def test_summary_band_peaks_recomputed_from_info(tmp_path, run_dir):
     assert g["worst_vs_passive_optimum_pct"] == g["iqm_vs_passive_optimum_pct"]
 
     assert rows["lyapunov_switching"]["params"]["tuned_in_this_physics"] is False
+    # every row names the env it ran in: the 1 ms env here, for the baselines and this agent alike
+    assert {r["env_id"] for r in data["controllers"]} == {"damper_env/SemiActiveDamper-v0"}
+    assert g["env_id"] == "damper_env/SemiActiveDamper-v0"
 
 
 def test_iqm_summary_against_hand_values():
@@ -240,8 +259,19 @@ def test_per_cycle_model_is_evaluated_in_its_own_env(tmp_path):
     data = evaluate.main(["--quick", "--no-plots", "--models", str(run), "--out", str(out)])
     rows = {r["name"]: r for r in data["controllers"]}
     agent = [r for n, r in rows.items() if n.endswith("_seed0") and not n.startswith("untrained")]
-    assert len(agent) == 1 and agent[0]["params"]["env_id"] == "damper_env/SemiActiveDamperCycle-v0"
+    cycle, one_ms = "damper_env/SemiActiveDamperCycle-v0", "damper_env/SemiActiveDamper-v0"
+    assert len(agent) == 1 and agent[0]["params"]["env_id"] == cycle
     assert any(n.startswith("untrained_sac") for n in rows)
+    # summary.json records each agent's own env (the top-level env_id is the baselines')
+    assert data["env_id"] == one_ms
+    assert agent[0]["env_id"] == cycle
+    for name in ("sac", "untrained_sac", "untrained_sac_seed0"):
+        assert rows[name]["env_id"] == cycle, name
+    for name in ("passive_optimum", "passive_0.20kg", "scheduled_oracle", "synchronous_modulation",
+                 "scheduled_synchronous"):
+        assert rows[name]["env_id"] == one_ms, name
+    assert {g["name"]: g["env_id"] for g in data["groups"]} == {"sac": cycle, "untrained_sac": cycle}
+    assert json.loads((out / "summary.json").read_text())["groups"] == data["groups"]
     # the cycle env's evaluation of the run's initial policy equals evaluate_cycle_policy's
     from agents.cycle_eval import evaluate_cycle_policy, sb3_policy
     from agents.evaluation import EvalSettings, frequency_grid

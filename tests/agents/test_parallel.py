@@ -90,6 +90,20 @@ def test_run_tasks_reports_a_failure_and_keeps_the_others(ray_local):
         parallel.run_tasks(square_or_fail, [{"x": 0}, {"x": 2}], labels=["a"])
 
 
+def test_a_task_raising_eval_error_is_reported_failed_with_its_message(ray_local, tmp_path):
+    """evaluate.py's unit of work finds a bad model on a Ray worker: 'failed', not a dead worker."""
+    from agents.evaluation import EvalSettings, frequency_grid
+    from agents.evaluation.models import run_design
+
+    f, b = frequency_grid(quick=True)
+    kw = {"kind": "model", "path": str(tmp_path / "nope.zip"), "name": "x", "freqs": f, "in_band": b,
+          "settings": EvalSettings.quick_settings()}
+    (r,) = parallel.run_tasks(run_design, [kw], labels=["model:x"], verbose=False)
+    assert r.status == "failed" and r.value is None
+    assert "EvalError: --models:" in r.error and "nope.zip is not an SB3 model" in r.error
+    assert ray_local.is_initialized()
+
+
 def test_two_seeds_on_ray_write_run_folders_identical_to_in_process_runs(ray_local, tmp_path):
     summary = train.main(["--seeds", "0-1", "--log-dir", str(tmp_path / "ray"), *TINY])
     entries = summary["seeds"]

@@ -290,3 +290,41 @@ def test_a_single_seed_runs_in_process_without_ray(tmp_path):
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr[-2000:]
     assert (Path(res.stdout.strip().splitlines()[-1]) / "model.zip").is_file()
+
+
+def test_callback_frequencies_come_from_the_budget_that_runs(tmp_path):
+    """``train.py --algo ppo --total-timesteps 300``: PPO runs one rollout of 8 envs x 1000
+    steps, and the default evaluation and checkpoint frequencies come from those 8000 steps
+    (20 evaluations and 10 checkpoints, at most one per rollout: the policy changes only
+    between PPO's rollouts), not from the 300 requested (every 15 steps: every vector step)."""
+    import shutil
+
+    run = training.TrainingRun(algo="ppo", env_id=training.default_env_for("ppo"), total_timesteps=300,
+                               log_dir=str(tmp_path), eval_episodes=1, progress=False, command=["test"]).setup()
+    try:
+        assert (run.n_envs, run.model.n_steps) == (8, 1000)
+        assert run.budget == 8000
+        assert (run.eval_freq, run.checkpoint_freq) == (8000, 8000)
+        checkpoint, evaluation, _ = run.callbacks.callbacks
+        assert (evaluation.eval_freq, checkpoint.save_freq) == (1000, 1000)  # vector steps: once per rollout
+        assert (run.config["timesteps_planned"], run.config["eval_freq"]) == (8000, 8000)
+    finally:
+        run.venv.close()
+        run.eval_env.close()
+        shutil.rmtree(run.run_dir)
+    # explicit frequencies are kept; many rollouts give 20 evaluations, on whole rollouts
+    assert training.callback_frequencies(8000, 8000, eval_freq=15, checkpoint_freq=7) == (15, 7)
+    assert training.callback_frequencies(800_000, 8000) == (40_000, 80_000)
+    assert training.callback_frequencies(81_000, 8000) == (8000, 16_000)
+
+
+def test_off_policy_budget_rounds_up_to_whole_vector_steps():
+    hp = training.load_hyperparams("sac", {"learning_starts": 10}, env_id=damper_env.ENV_ID)
+    venv, _ = training.make_envs(4, 0, {"warmup": 0.05}, "native", env_id=damper_env.ENV_ID)
+    model = training.build_model("sac", venv, 0, hp)
+    assert training.rollout_size(model) == 4
+    assert training.budget_that_runs(model, 301) == 304
+    assert training.budget_that_runs(model, 400_000) == 400_000
+    model = training.build_model("sac", venv, 0, {**hp, "train_freq": (3, "step")})
+    assert training.budget_that_runs(model, 301) == 312
+    venv.close()

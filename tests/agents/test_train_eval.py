@@ -39,7 +39,7 @@ def test_each_algorithm_trains_300_steps_and_saves(tmp_path, algo):
     assert (run / "model.zip").is_file()
     cfg = yaml.safe_load((run / "config.yml").read_text())
     assert cfg["algo"] == algo and cfg["seed"] == 0 and cfg["timesteps_done"] >= 300
-    # the YAML's env_kwargs (as in rl-zoo), with --env-kwargs on top
+    # the YAML's env_kwargs, with --env-kwargs on top (merged: rl-zoo's --env-kwargs replaces them)
     yml = yaml.safe_load((ROOT / "agents" / "hyperparams" / f"{algo}.yml").read_text())
     env_id = training.default_env_for(algo)
     assert cfg["env_id"] == env_id
@@ -108,17 +108,29 @@ def test_evaluate_quick_on_a_trained_model(tmp_path):
 
 
 @pytest.mark.slow
-def test_rl_zoo_trains_the_env(tmp_path):
+def test_rl_zoo_trains_the_per_cycle_env(tmp_path):
+    """rl-zoo on the per-cycle env (the env that learns; README, Results) with the section of
+    agents/hyperparams/sac.yml for it, env_kwargs included. No --env-kwargs here: the zoo's
+    flag replaces the YAML's env_kwargs (resonance_fraction, stress_weight) instead of adding
+    to them, as train.py's does."""
     pytest.importorskip("rl_zoo3")
     import subprocess
 
-    cmd = [sys.executable, "-m", "rl_zoo3.train", "--algo", "sac", "--env", "damper_env/SemiActiveDamper-v0",
-           "--gym-packages", "damper_env", "-n", "300", "--conf-file", str(ROOT / "agents/hyperparams/sac.yml"),
-           "--hyperparams", "learning_starts:100", "n_envs:1", "-f", str(tmp_path), "--eval-freq", "-1",
-           "--env-kwargs", "warmup:0.05"]
+    import gymnasium as gym
+    from stable_baselines3 import SAC
+
+    import damper_env
+
+    yml = yaml.safe_load((ROOT / "agents/hyperparams/sac.yml").read_text())[damper_env.CYCLE_ENV_ID]
+    cmd = [sys.executable, "-m", "rl_zoo3.train", "--algo", "sac", "--env", damper_env.CYCLE_ENV_ID,
+           "--gym-packages", "damper_env", "-n", "100", "--conf-file", str(ROOT / "agents/hyperparams/sac.yml"),
+           "--hyperparams", "learning_starts:50", "batch_size:32", "-f", str(tmp_path), "--eval-freq", "-1"]
     res = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr[-2000:]
-    assert list(tmp_path.rglob("*.zip")), "rl_zoo3 saved no model"
+    assert f"env_kwargs={yml['env_kwargs']}" in res.stdout  # the YAML's, stress_weight=1.0 included
+    (model,) = tmp_path.rglob("*SemiActiveDamperCycle-v0.zip")
+    env = gym.make(damper_env.CYCLE_ENV_ID)
+    assert SAC.load(model, device="cpu").observation_space.shape == env.observation_space.shape
 
 
 def test_find_models_takes_the_newest_batch_of_one_config(tmp_path):
