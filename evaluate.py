@@ -134,7 +134,7 @@ def load_models(paths, configs) -> list[tuple]:
 
 
 def eval_settings(args):
-    from agents.evaluation import EvalSettings
+    from agents.evaluation.protocol import EvalSettings
 
     settings = EvalSettings.quick_settings() if args.quick else EvalSettings()
     if args.duration is not None or args.window is not None:

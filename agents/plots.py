@@ -11,9 +11,23 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .controllers import CLASSICAL_LAWS  # noqa: E402
-from .evaluation import EvalSettings, evaluate_controller, evaluate_passive  # noqa: E402
+from .evaluation.protocol import EvalSettings  # noqa: E402
+from .evaluation.rollouts import evaluate_controller, evaluate_passive  # noqa: E402
 
 __all__ = ["make_all", "pareto_plot"]
+
+
+def _save(fig, path) -> None:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _grid(axes, legend_fontsize=7) -> None:
+    """A legend and a light grid on every axis of ``axes``."""
+    for a in axes:
+        a.legend(fontsize=legend_fontsize)
+        a.grid(alpha=0.3)
 
 
 def _agent_group(name: str) -> str:
@@ -49,12 +63,9 @@ def _fr_plot(path, best, sweep, oracle, laws, agents):
     ax2.set_title("RL agents: seeds (thin) and their mean (bold)")
     for a in (ax, ax2):
         a.set_xlabel("excitation frequency (Hz)")
-        a.legend(fontsize=7)
-        a.grid(alpha=0.3)
+    _grid((ax, ax2))
     ax.set_ylabel("steady tip amplitude, larger blade (mm)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def _bar_plot(path, rows):
@@ -71,9 +82,7 @@ def _bar_plot(path, rows):
     ax.set_xticklabels(names, rotation=60, ha="right", fontsize=7)
     ax.set_ylabel("band-peak tip amplitude (mm)")
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def _record(designs, f, settings):
@@ -106,12 +115,8 @@ def _time_plot(path, recs, f):
     ax[2].set_ylabel("friction force (kN)")
     ax[2].set_xlabel("time in the steady window (s)")
     ax[0].set_title(f"Steady response at {f:.2f} Hz (passive optimum's resonance)")
-    for a in ax:
-        a.legend(fontsize=7)
-        a.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _grid(ax)
+    _save(fig, path)
 
 
 def _hysteresis_plot(path, recs):
@@ -125,11 +130,8 @@ def _hysteresis_plot(path, recs):
     for a in ax:
         a.set_xlabel("tangential relative displacement about its mean (um)")
         a.set_ylabel("friction force (kN)")
-        a.legend(fontsize=7)
-        a.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _grid(ax)
+    _save(fig, path)
 
 
 def _seed_time_figs(path, f, settings):
@@ -158,9 +160,7 @@ def _seed_time_figs(path, f, settings):
     for a in ax.ravel():
         a.grid(alpha=0.3)
     fig.suptitle(f"Seed paper's Figs. 16-19 reproduced at {f:.2f} Hz, 120 N/m, start from rest")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def _seed_mass_figs(path, sweep):
@@ -180,12 +180,9 @@ def _seed_mass_figs(path, sweep):
     ax[1].set_title("Fig. 21: friction force vs damper mass")
     for a in ax:
         a.set_xlabel("damper mass (kg)")
-        a.legend()
-        a.grid(alpha=0.3)
+    _grid(ax, legend_fontsize=None)
     fig.suptitle("At each mass's band-peak frequency, steady state")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def pareto_plot(path, runs):
@@ -219,9 +216,7 @@ def pareto_plot(path, runs):
     ax.set_title("Vibration reduction against actuator power (filled: strictly dissipative)")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def make_all(out: Path, settings: EvalSettings, best, sweep, oracle, laws, agents, rows, best_law, tuned,

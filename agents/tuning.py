@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from .controllers import CLASSICAL_LAWS
-from .evaluation import EvalSettings, centrifugal_load_per_kg, evaluate_controller
+from .evaluation.protocol import EvalSettings, centrifugal_load_per_kg
+from .evaluation.rollouts import evaluate_controller
 
 __all__ = ["search_space", "reduced_space", "tune", "TUNED_PATH", "load_tuned", "tuned_env_kwargs", "tuned_path_for"]
 
@@ -123,8 +124,8 @@ def load_tuned(path: Path = TUNED_PATH) -> dict:
 
 def tuned_path_for(env_kwargs) -> Path:
     """The ``agents/tuned_laws*.json`` whose laws were tuned in the physics of ``env_kwargs``
-    (``agents.model_eval.physics_identity``), else the default ``TUNED_PATH``."""
-    from agents.model_eval import physics_identity
+    (``agents.evaluation.models.physics_identity``), else the default ``TUNED_PATH``."""
+    from .evaluation.models import physics_identity
 
     want = physics_identity(env_kwargs or {})
     return next((p for p in sorted(TUNED_PATH.parent.glob("tuned_laws*.json"))
@@ -146,7 +147,7 @@ def main(argv=None):
                     help="tune only these laws and merge them into --out, keeping its other laws "
                          "(which must have been tuned in the same env arguments)")
     args = ap.parse_args(argv)
-    from .training import parse_kv
+    from .training.hyperparams import parse_kv
 
     env_kwargs = parse_kv(args.env_kwargs, "--env-kwargs")
     space = reduced_space(env_kwargs) if args.reduced else search_space(env_kwargs)
