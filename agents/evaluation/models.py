@@ -181,8 +181,9 @@ def env_class(env_id: str | None):
 
 def check_spaces(path, model, env_kwargs, env_id=None):
     """The model's observation and action shapes are those of its run's env (else EvalError)."""
+    cls = env_class(env_id)
     try:
-        env = env_class(env_id)(**agent_kwargs(env_kwargs))
+        env = cls(**agent_kwargs(env_kwargs))
     except (TypeError, ValueError) as err:
         raise EvalError(f"--models: {path}: its run's env_kwargs {env_kwargs!r} are refused by the env: {err}") from None
     if model.observation_space.shape != env.observation_space.shape:

@@ -149,7 +149,9 @@ class TrainingRun:
         self.eval_episodes = eval_episodes
         self.eval_freq, self.checkpoint_freq = eval_freq, checkpoint_freq
         self.command = list(sys.argv if command is None else command)
-        self._requested = (total_timesteps, n_envs, env_kwargs, hyperparams)
+        #: what was asked for; ``setup`` resolves it against the YAML (``hp``, ``env_kwargs``, ``n_envs``, ``total``)
+        self.requested = dict(total_timesteps=total_timesteps, n_envs=n_envs, env_kwargs=env_kwargs,
+                              hyperparams=hyperparams)
         self.run_dir: Path | None = None
         self.model = None
         self._t0 = None
@@ -159,7 +161,7 @@ class TrainingRun:
     def check(self) -> None:
         """Everything ``setup`` checks before it creates the run folder, without creating it."""
         _check_log_dir(self.log_dir, self.algo)
-        hp, env_kwargs, n_envs, _ = _resolve(self.algo, self.env_id, *self._requested)
+        hp, env_kwargs, n_envs, _ = _resolve(self.algo, self.env_id, **self.requested)
         venv, _ = _make_train_env(n_envs, self.seed, env_kwargs, self.vec_env, self.env_id)
         build_model(self.algo, venv, self.seed, hp, device=self.device)
         venv.close()
@@ -173,7 +175,7 @@ class TrainingRun:
 
         torch.set_num_threads(self.threads)
         _check_log_dir(self.log_dir, self.algo)
-        self.hp, self.env_kwargs, self.n_envs, self.total = _resolve(self.algo, self.env_id, *self._requested)
+        self.hp, self.env_kwargs, self.n_envs, self.total = _resolve(self.algo, self.env_id, **self.requested)
         self.stamp = _dt.datetime.now().strftime("%Y%m%d-%H%M%S")
         set_random_seed(self.seed)
         venv, monitor = _make_train_env(self.n_envs, self.seed, self.env_kwargs, self.vec_env, self.env_id)
@@ -319,14 +321,9 @@ def check_config(algo: str = "sac", seed: int = 0, env_id: str = DEFAULT_ENV_ID,
                 vec_env=vec_env).check()
 
 
-def train_one(algo: str = "sac", seed: int = 0, env_id: str = DEFAULT_ENV_ID, total_timesteps: int | None = None,
-              n_envs: int | None = None, log_dir: str = "logs", env_kwargs: dict | None = None,
-              hyperparams: dict | None = None, device: str = "cpu", eval_freq: int | None = None,
-              eval_episodes: int = 8, checkpoint_freq: int | None = None, vec_env: str = "native", threads: int = 1,
-              progress: bool = True, command: list[str] | None = None) -> Path:
-    """One training run, as ``train.py --seed SEED``; returns the run folder (:class:`TrainingRun`)."""
-    run = TrainingRun(algo=algo, seed=seed, env_id=env_id, total_timesteps=total_timesteps, n_envs=n_envs,
-                      log_dir=log_dir, env_kwargs=env_kwargs, hyperparams=hyperparams, device=device,
-                      eval_freq=eval_freq, eval_episodes=eval_episodes, checkpoint_freq=checkpoint_freq,
-                      vec_env=vec_env, threads=threads, progress=progress, command=command)
-    return run.setup().learn()
+def train_one(*args, **kwargs) -> Path:
+    """One training run, as ``train.py --seed SEED``: ``TrainingRun(*args, **kwargs)`` set up
+    and trained (the same arguments, in the same order: algo, seed, env_id, total_timesteps,
+    n_envs, log_dir, env_kwargs, hyperparams, device, eval_freq, eval_episodes,
+    checkpoint_freq, vec_env, threads, progress, command); returns the run folder."""
+    return TrainingRun(*args, **kwargs).setup().learn()

@@ -333,7 +333,7 @@ def test_pareto_with_an_unreadable_summary_is_refused_first(tmp_path):
     bad = tmp_path / "summary.json"
     bad.write_text("{not json")
     t0 = time.perf_counter()
-    with pytest.raises(models.EvalError, match=r"--pareto-with .*summary.json: not a readable"):
+    with pytest.raises(SystemExit, match=r"^error: --pareto-with .*summary.json: not a readable"):
         evaluate.main(["--quick", "--log-dir", str(tmp_path / "none"), "--out", str(tmp_path / "o"),
                        "--pareto-with", str(bad)])
     assert time.perf_counter() - t0 < 5.0
