@@ -44,14 +44,15 @@ from agents.evaluation.models import (  # light: no torch at import
     common_physics,
     find_models,
     load_model,
-    physics_identity,
     resolve_model_path,
 )
-from agents.evaluation.report import iqm_summary, markdown_table  # noqa: F401  (public: benchmarks/variants.py)
+from agents.evaluation.report import (  # iqm_summary: public here (benchmarks/variants.py)
+    iqm_summary,
+    markdown_table,
+)
 from damper_env import ENV_ID
 
-__all__ = ["main", "build_parser", "iqm_summary", "markdown_table", "EvalError", "find_models", "load_model",
-           "physics_identity"]
+__all__ = ["main", "build_parser", "evaluate", "iqm_summary", "markdown_table"]
 
 
 def build_parser() -> argparse.ArgumentParser:
