@@ -21,6 +21,8 @@ sys.path.insert(0, str(ROOT))
 
 import evaluate  # noqa: E402
 import train  # noqa: E402
+from agents.evaluation import models  # noqa: E402
+from agents.evaluation.report import iqm_summary  # noqa: E402
 
 FAST = ["--total-timesteps", "300", "--no-progress", "--eval-freq", "100000", "--eval-episodes", "1",
         "--checkpoint-freq", "100000", "--hyperparams", "learning_starts=100", "batch_size=32", "--n-envs", "1"]
@@ -47,10 +49,26 @@ def test_missing_model_fails_within_seconds(tmp_path):
     t = time.time()
     res = subprocess.run([sys.executable, str(ROOT / "evaluate.py"), "--models", str(tmp_path / "nope.zip"),
                           "--out", str(tmp_path / "out")], capture_output=True, text=True, timeout=120)
-    assert res.returncode != 0
-    assert "nope.zip does not exist" in res.stderr
+    assert res.returncode == 1  # the exit code of a user error, as before EvalError became an ordinary exception
+    assert res.stderr.strip().startswith("error: --models:") and "nope.zip does not exist" in res.stderr
+    assert "Traceback" not in res.stderr
     assert time.time() - t < 60  # the baselines (minutes) never started
     assert not (tmp_path / "out").exists()
+
+
+def test_eval_error_is_an_ordinary_exception_that_a_task_reports(tmp_path):
+    """EvalError is raised inside Ray tasks (a bad model file found by a worker), whose runner
+    catches ``Exception``: it must be one, and the task reported 'failed' with its message."""
+    from agents import parallel
+    from agents.evaluation import EvalSettings, frequency_grid
+
+    assert issubclass(models.EvalError, ValueError) and not issubclass(models.EvalError, SystemExit)
+    f, b = frequency_grid(quick=True)
+    kw = {"kind": "model", "path": str(tmp_path / "nope.zip"), "name": "x", "freqs": f, "in_band": b,
+          "settings": EvalSettings.quick_settings()}
+    r = parallel._call(models.run_design, kw, "model:x")
+    assert r.status == "failed" and r.value is None
+    assert "EvalError: --models:" in r.error and "nope.zip is not an SB3 model" in r.error
 
 
 def test_corrupt_model_is_refused_before_the_baselines(tmp_path):
@@ -78,9 +96,9 @@ def test_models_of_different_physics_are_refused_together(tmp_path, run_dir):
 
 
 def test_same_physics_spelled_differently_is_one_physics(run_dir):
-    a = evaluate.physics_identity({"damper_mass": 0.2, "resonance_fraction": 0.5})
-    assert a == evaluate.physics_identity({})
-    assert a != evaluate.physics_identity({"excitation_amplitude": 60.0})
+    a = models.physics_identity({"damper_mass": 0.2, "resonance_fraction": 0.5})
+    assert a == models.physics_identity({})
+    assert a != models.physics_identity({"excitation_amplitude": 60.0})
 
 
 def test_env_kwargs_that_contradict_the_models_are_refused(tmp_path, run_dir):
@@ -95,7 +113,7 @@ def test_interrupted_runs_are_skipped_by_discovery_with_a_note(tmp_path, run_dir
     shutil.copytree(run_dir, logs / "sac" / "stopped")
     _edit_config(logs / "sac" / "stopped", interrupted=True)
     notes = []
-    found = evaluate.find_models(logs, report=notes.append)
+    found = models.find_models(logs, report=notes.append)
     assert [p.parent.name for p in found] == ["done"]
     assert any("stopped" in n and "interrupted" in n for n in notes)
 
@@ -108,13 +126,13 @@ def test_untrained_policy_is_the_runs_initial_policy(tmp_path):
     run = Path(train.main(["--algo", "sac", "--seed", "5", "--log-dir", str(tmp_path), "--total-timesteps", "50",
                            "--no-progress", "--eval-freq", "100000", "--checkpoint-freq", "100000", "--n-envs", "1",
                            "--hyperparams", "learning_starts=1000", "batch_size=32"]))
-    saved = evaluate.load_model(run)[0]
+    saved = models.load_model(run)[0]
     cfg = yaml.safe_load((run / "config.yml").read_text())
-    fresh = evaluate._untrained_sac(cfg, 5)
+    fresh = models.untrained_sac(cfg, 5)
     a, b = saved.policy.state_dict(), fresh.policy.state_dict()
     assert a.keys() == b.keys()
     assert all(torch.equal(a[k], b[k]) for k in a if "actor" in k)
-    other = evaluate._untrained_sac(cfg, 6).policy.state_dict()
+    other = models.untrained_sac(cfg, 6).policy.state_dict()
     assert not all(torch.equal(a[k], other[k]) for k in a if "actor" in k)
 
 
@@ -124,7 +142,7 @@ def test_vecnormalize_statistics_are_applied(tmp_path):
     run = _train(tmp_path, 1, "--env", "damper_env/SemiActiveDamper-v0", "--hyperparams", "learning_starts=100",
                  "batch_size=32", "normalize=True")
     assert (run / "vecnormalize.pkl").exists()
-    model, _, _, norm = evaluate.load_model(run)
+    model, _, _, norm = models.load_model(run)
     assert norm is not None and not norm.training
     obs = np.random.default_rng(0).normal(size=(4, 8)).astype(np.float32)
     want = model.predict(norm.normalize_obs(obs), deterministic=True)[0].reshape(-1)
@@ -205,10 +223,13 @@ def test_summary_band_peaks_recomputed_from_info(tmp_path, run_dir):
     assert g["worst_vs_passive_optimum_pct"] == g["iqm_vs_passive_optimum_pct"]
 
     assert rows["lyapunov_switching"]["params"]["tuned_in_this_physics"] is False
+    # every row names the env it ran in: the 1 ms env here, for the baselines and this agent alike
+    assert {r["env_id"] for r in data["controllers"]} == {"damper_env/SemiActiveDamper-v0"}
+    assert g["env_id"] == "damper_env/SemiActiveDamper-v0"
 
 
 def test_iqm_summary_against_hand_values():
-    s = evaluate.iqm_summary([1.0, 2.0, 3.0, 4.0, 100.0, -50.0, 0.0, 5.0])
+    s = iqm_summary([1.0, 2.0, 3.0, 4.0, 100.0, -50.0, 0.0, 5.0])
     # sorted: -50 0 1 2 3 4 5 100; the middle half is 1 2 3 4
     assert s["iqm"] == pytest.approx(2.5)
     assert s["worst"] == 100.0
@@ -238,17 +259,28 @@ def test_per_cycle_model_is_evaluated_in_its_own_env(tmp_path):
     data = evaluate.main(["--quick", "--no-plots", "--models", str(run), "--out", str(out)])
     rows = {r["name"]: r for r in data["controllers"]}
     agent = [r for n, r in rows.items() if n.endswith("_seed0") and not n.startswith("untrained")]
-    assert len(agent) == 1 and agent[0]["params"]["env_id"] == "damper_env/SemiActiveDamperCycle-v0"
+    cycle, one_ms = "damper_env/SemiActiveDamperCycle-v0", "damper_env/SemiActiveDamper-v0"
+    assert len(agent) == 1 and agent[0]["params"]["env_id"] == cycle
     assert any(n.startswith("untrained_sac") for n in rows)
+    # summary.json records each agent's own env (the top-level env_id is the baselines')
+    assert data["env_id"] == one_ms
+    assert agent[0]["env_id"] == cycle
+    for name in ("sac", "untrained_sac", "untrained_sac_seed0"):
+        assert rows[name]["env_id"] == cycle, name
+    for name in ("passive_optimum", "passive_0.20kg", "scheduled_oracle", "synchronous_modulation",
+                 "scheduled_synchronous"):
+        assert rows[name]["env_id"] == one_ms, name
+    assert {g["name"]: g["env_id"] for g in data["groups"]} == {"sac": cycle, "untrained_sac": cycle}
+    assert json.loads((out / "summary.json").read_text())["groups"] == data["groups"]
     # the cycle env's evaluation of the run's initial policy equals evaluate_cycle_policy's
     from agents.cycle_eval import evaluate_cycle_policy, sb3_policy
     from agents.evaluation import EvalSettings, frequency_grid
 
     cfg = yaml.safe_load((run / "config.yml").read_text())
-    model = evaluate._untrained_sac(cfg, 0)
+    model = models.untrained_sac(cfg, 0)
     f, b = frequency_grid(quick=True)
     fr = evaluate_cycle_policy(sb3_policy(model), f, b, EvalSettings.quick_settings(),
-                               evaluate.agent_kwargs(cfg["env_kwargs"]))
+                               models.agent_kwargs(cfg["env_kwargs"]))
     untrained = [r for n, r in rows.items() if n.startswith("untrained_sac") and n.endswith("seed0")][0]
     assert untrained["band_peak_tip_amplitude_m"] == pytest.approx(fr.band_peak, rel=1e-12)
 
@@ -301,7 +333,7 @@ def test_pareto_with_an_unreadable_summary_is_refused_first(tmp_path):
     bad = tmp_path / "summary.json"
     bad.write_text("{not json")
     t0 = time.perf_counter()
-    with pytest.raises(evaluate.EvalError, match=r"--pareto-with .*summary.json: not a readable"):
+    with pytest.raises(SystemExit, match=r"^error: --pareto-with .*summary.json: not a readable"):
         evaluate.main(["--quick", "--log-dir", str(tmp_path / "none"), "--out", str(tmp_path / "o"),
                        "--pareto-with", str(bad)])
     assert time.perf_counter() - t0 < 5.0

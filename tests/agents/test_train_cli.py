@@ -16,6 +16,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
+import damper_env  # noqa: E402
 import train  # noqa: E402
 from agents import training  # noqa: E402
 
@@ -149,15 +150,13 @@ def test_help_shows_every_default_and_the_ray_flags(capsys):
 
 
 def test_env_ids_and_the_default_env():
-    import damper_env
-
     assert training.DEFAULT_ENV_ID == "damper_env/SemiActiveDamperCycle-v0"
     assert training.DEFAULT_ENV_ID in training.env_ids()
     # SAC has hyperparameters for the per-cycle env; TD3 and PPO fall back to the 1 ms env
     assert training.default_env_for("sac") == training.DEFAULT_ENV_ID
-    assert training.default_env_for("td3") == training.default_env_for("ppo") == training.ENV_1MS
+    assert training.default_env_for("td3") == training.default_env_for("ppo") == damper_env.ENV_ID
     assert training.env_ids() == tuple(getattr(damper_env, "ENV_IDS", (damper_env.ENV_ID,)))
-    assert training.short_env_name(training.ENV_1MS) == "SemiActiveDamper-v0"
+    assert training.short_env_name(damper_env.ENV_ID) == "SemiActiveDamper-v0"
 
 
 def test_make_envs_uses_make_vec_env_with_a_monitor_for_other_env_ids(tmp_path):
@@ -174,7 +173,7 @@ def test_make_envs_uses_make_vec_env_with_a_monitor_for_other_env_ids(tmp_path):
     venv.close()
     lines = (tmp_path / "monitor.csv").read_text().splitlines()
     assert len(lines) >= 4  # the header lines, then one row per finished episode
-    native, _ = training.make_envs(1, 0, {"warmup": 0.05}, "native", env_id=training.ENV_1MS)
+    native, _ = training.make_envs(1, 0, {"warmup": 0.05}, "native", env_id=damper_env.ENV_ID)
     assert isinstance(native, SB3VecEnv)
 
 
@@ -195,7 +194,7 @@ def test_untrained_model_builder_matches_the_start_of_a_run(tmp_path):
 
 @pytest.mark.smoke
 def test_config_records_command_git_and_versions(tmp_path):
-    argv = ["--log-dir", str(tmp_path), "--env", training.ENV_1MS, *TINY, "--env-kwargs", "warmup=0.05",
+    argv = ["--log-dir", str(tmp_path), "--env", damper_env.ENV_ID, *TINY, "--env-kwargs", "warmup=0.05",
             "privileged=false"]
     run = train.main(argv)
     cfg = yaml.safe_load((run / "config.yml").read_text())
@@ -291,3 +290,41 @@ def test_a_single_seed_runs_in_process_without_ray(tmp_path):
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr[-2000:]
     assert (Path(res.stdout.strip().splitlines()[-1]) / "model.zip").is_file()
+
+
+def test_callback_frequencies_come_from_the_budget_that_runs(tmp_path):
+    """``train.py --algo ppo --total-timesteps 300``: PPO runs one rollout of 8 envs x 1000
+    steps, and the default evaluation and checkpoint frequencies come from those 8000 steps
+    (20 evaluations and 10 checkpoints, at most one per rollout: the policy changes only
+    between PPO's rollouts), not from the 300 requested (every 15 steps: every vector step)."""
+    import shutil
+
+    run = training.TrainingRun(algo="ppo", env_id=training.default_env_for("ppo"), total_timesteps=300,
+                               log_dir=str(tmp_path), eval_episodes=1, progress=False, command=["test"]).setup()
+    try:
+        assert (run.n_envs, run.model.n_steps) == (8, 1000)
+        assert run.budget == 8000
+        assert (run.eval_freq, run.checkpoint_freq) == (8000, 8000)
+        checkpoint, evaluation, _ = run.callbacks.callbacks
+        assert (evaluation.eval_freq, checkpoint.save_freq) == (1000, 1000)  # vector steps: once per rollout
+        assert (run.config["timesteps_planned"], run.config["eval_freq"]) == (8000, 8000)
+    finally:
+        run.venv.close()
+        run.eval_env.close()
+        shutil.rmtree(run.run_dir)
+    # explicit frequencies are kept; many rollouts give 20 evaluations, on whole rollouts
+    assert training.callback_frequencies(8000, 8000, eval_freq=15, checkpoint_freq=7) == (15, 7)
+    assert training.callback_frequencies(800_000, 8000) == (40_000, 80_000)
+    assert training.callback_frequencies(81_000, 8000) == (8000, 16_000)
+
+
+def test_off_policy_budget_rounds_up_to_whole_vector_steps():
+    hp = training.load_hyperparams("sac", {"learning_starts": 10}, env_id=damper_env.ENV_ID)
+    venv, _ = training.make_envs(4, 0, {"warmup": 0.05}, "native", env_id=damper_env.ENV_ID)
+    model = training.build_model("sac", venv, 0, hp)
+    assert training.rollout_size(model) == 4
+    assert training.budget_that_runs(model, 301) == 304
+    assert training.budget_that_runs(model, 400_000) == 400_000
+    model = training.build_model("sac", venv, 0, {**hp, "train_freq": (3, "step")})
+    assert training.budget_that_runs(model, 301) == 312
+    venv.close()

@@ -17,6 +17,7 @@ sys.path.insert(0, str(ROOT))
 import evaluate  # noqa: E402
 import train  # noqa: E402
 from agents import training  # noqa: E402
+from agents.evaluation.models import find_models, load_model  # noqa: E402
 
 FAST = ["--total-timesteps", "300", "--no-progress", "--eval-freq", "200", "--eval-episodes", "1",
         "--checkpoint-freq", "200", "--env-kwargs", "warmup=0.05"]
@@ -38,14 +39,14 @@ def test_each_algorithm_trains_300_steps_and_saves(tmp_path, algo):
     assert (run / "model.zip").is_file()
     cfg = yaml.safe_load((run / "config.yml").read_text())
     assert cfg["algo"] == algo and cfg["seed"] == 0 and cfg["timesteps_done"] >= 300
-    # the YAML's env_kwargs (as in rl-zoo), with --env-kwargs on top
+    # the YAML's env_kwargs, with --env-kwargs on top (merged: rl-zoo's --env-kwargs replaces them)
     yml = yaml.safe_load((ROOT / "agents" / "hyperparams" / f"{algo}.yml").read_text())
     env_id = training.default_env_for(algo)
     assert cfg["env_id"] == env_id
     assert cfg["env_kwargs"] == {**yml[env_id].get("env_kwargs", {}), "warmup": 0.05}
     assert any((run / "checkpoints").glob("*.zip"))
     assert any((run / "tb").rglob("events.out.tfevents*"))
-    model, found_algo, _, norm = evaluate.load_model(run)
+    model, found_algo, _, norm = load_model(run)
     assert norm is None  # no VecNormalize in this config
     assert found_algo == algo
     n_obs, n_act = model.observation_space.shape[0], model.action_space.shape[0]
@@ -65,9 +66,9 @@ def test_env_kwargs_flag_overrides_the_yaml(tmp_path):
 def test_seeded_run_is_reproducible(tmp_path):
     import torch
 
-    a = evaluate.load_model(_train(tmp_path / "a", "sac", seed=3))[0]
-    b = evaluate.load_model(_train(tmp_path / "b", "sac", seed=3))[0]
-    c = evaluate.load_model(_train(tmp_path / "c", "sac", seed=4))[0]
+    a = load_model(_train(tmp_path / "a", "sac", seed=3))[0]
+    b = load_model(_train(tmp_path / "b", "sac", seed=3))[0]
+    c = load_model(_train(tmp_path / "c", "sac", seed=4))[0]
     pa, pb, pc = (dict(m.policy.state_dict()) for m in (a, b, c))
     assert all(torch.equal(pa[k], pb[k]) for k in pa)
     assert not all(torch.equal(pa[k], pc[k]) for k in pa)
@@ -107,17 +108,29 @@ def test_evaluate_quick_on_a_trained_model(tmp_path):
 
 
 @pytest.mark.slow
-def test_rl_zoo_trains_the_env(tmp_path):
+def test_rl_zoo_trains_the_per_cycle_env(tmp_path):
+    """rl-zoo on the per-cycle env (the env that learns; README, Results) with the section of
+    agents/hyperparams/sac.yml for it, env_kwargs included. No --env-kwargs here: the zoo's
+    flag replaces the YAML's env_kwargs (resonance_fraction, stress_weight) instead of adding
+    to them, as train.py's does."""
     pytest.importorskip("rl_zoo3")
     import subprocess
 
-    cmd = [sys.executable, "-m", "rl_zoo3.train", "--algo", "sac", "--env", "damper_env/SemiActiveDamper-v0",
-           "--gym-packages", "damper_env", "-n", "300", "--conf-file", str(ROOT / "agents/hyperparams/sac.yml"),
-           "--hyperparams", "learning_starts:100", "n_envs:1", "-f", str(tmp_path), "--eval-freq", "-1",
-           "--env-kwargs", "warmup:0.05"]
+    import gymnasium as gym
+    from stable_baselines3 import SAC
+
+    import damper_env
+
+    yml = yaml.safe_load((ROOT / "agents/hyperparams/sac.yml").read_text())[damper_env.CYCLE_ENV_ID]
+    cmd = [sys.executable, "-m", "rl_zoo3.train", "--algo", "sac", "--env", damper_env.CYCLE_ENV_ID,
+           "--gym-packages", "damper_env", "-n", "100", "--conf-file", str(ROOT / "agents/hyperparams/sac.yml"),
+           "--hyperparams", "learning_starts:50", "batch_size:32", "-f", str(tmp_path), "--eval-freq", "-1"]
     res = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr[-2000:]
-    assert list(tmp_path.rglob("*.zip")), "rl_zoo3 saved no model"
+    assert f"env_kwargs={yml['env_kwargs']}" in res.stdout  # the YAML's, stress_weight=1.0 included
+    (model,) = tmp_path.rglob("*SemiActiveDamperCycle-v0.zip")
+    env = gym.make(damper_env.CYCLE_ENV_ID)
+    assert SAC.load(model, device="cpu").observation_space.shape == env.observation_space.shape
 
 
 def test_find_models_takes_the_newest_batch_of_one_config(tmp_path):
@@ -141,7 +154,7 @@ def test_find_models_takes_the_newest_batch_of_one_config(tmp_path):
     run("a_cli", 0, {"resonance_fraction": 0.5}, hp, 2.0)
     run("b_cli", 1, {"resonance_fraction": 0.5}, hp, 3.0)
     run("c_yaml", 1, {"resonance_fraction": 0.5}, {**hp, "env_kwargs": {"resonance_fraction": 0.5}}, 4.0)
-    found = evaluate.find_models(tmp_path)
+    found = find_models(tmp_path)
     names = sorted({p.parent.name if p.name == "model.zip" else p.parent.parent.name for p in found})
     assert names == ["a_cli", "c_yaml"]  # seed 1: the later run wins
     assert len(found) == 4  # each with its best checkpoint
