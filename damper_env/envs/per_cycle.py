@@ -32,7 +32,7 @@ from .cycle import (  # cycle_weights: moved to cycle; re-exported for existing 
     sample_rows,
 )
 from .render import RenderMixin
-from .sim import OBS_FREQUENCY, OBS_LOAD, DamperSim, obs_space, split_infos
+from .sim import OBS_FREQUENCY, OBS_LOAD, DamperSim, obs_space
 
 __all__ = [
     "SemiActiveDamperCycleEnv",
@@ -354,7 +354,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
 
     def _observe(self, vib: float, eff: float, strs: float):
         """(observation, info) at the end of the cycle just run; draws a human frame."""
-        info = split_infos(self.sim.infos(reward_vibration=[vib], reward_effort=[eff], reward_stress=[strs]), 1)[0]
+        info = self.sim.infos(row=0, reward_vibration=[vib], reward_effort=[eff], reward_stress=[strs])
         del info["tip_amplitude_sq"]
         info["mean_square_tip"] = np.asarray(self._ms, float).copy()
         info["mean_square_root_stress"] = np.asarray(self._mss, float).copy()

@@ -233,7 +233,7 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
         freq, start = _reset_options(self.cfg, options, self.np_random)
         phase0 = float(self.np_random.uniform(0.0, 2 * np.pi))
         self.sim.reset_index(0, freq, phase0, start)
-        return self._observe(self.sim.reset_infos())
+        return self._observe(self.sim.reset_infos(row=0))
 
     def step(self, action):
         self._a[0] = min(1.0, max(-1.0, scalar_action(action)))
@@ -241,13 +241,12 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
         msq = sim.step(self._a)
         reward, vib, eff = sim.rewards(msq, self._a)
         sim.last_action[0] = self._a[0]
-        obs, info = self._observe(sim.infos(msq, reward_vibration=vib, reward_effort=eff))
+        obs, info = self._observe(sim.infos(msq, 0, reward_vibration=vib, reward_effort=eff))
         return obs, float(reward[0]), False, False, info
 
-    def _observe(self, infos: dict):
-        """(observation, info) of the env now, from the batched ``infos``; draws a human frame."""
+    def _observe(self, info: dict):
+        """(observation, info) of the env now; draws a human frame."""
         obs = self.sim.observation()[0]
-        info = split_infos(infos, 1)[0]
         if self.render_mode == "human":
             self.render()
         return obs, info

@@ -104,6 +104,10 @@ def split_infos(batch: dict, n: int) -> list[dict]:
     return [dict(zip(keys, row)) for row in zip(*cols)]
 
 
+def _copy(a: np.ndarray) -> np.ndarray:
+    return a.copy()
+
+
 class DamperSim:
     """Batched simulation state and measurement logic shared by the envs (no RNG)."""
 
@@ -238,36 +242,45 @@ class DamperSim:
             )
         return out.copy()
 
-    def infos(self, msq: np.ndarray | None = None, **reward_terms) -> dict:
-        """The info of every env, batched (axis 0; ``split_infos`` gives one dict per env).
+    def infos(self, msq: np.ndarray | None = None, row: int | None = None, **reward_terms) -> dict:
+        """The info of every env, batched on axis 0 (``split_infos`` gives one dict per env),
+        or with ``row=i`` the info of env i alone (floats and (2,) arrays, no batch axis).
 
         ``msq``: the step's tip measures (``step``; default the last step's), ``reward_terms``:
         ``reward_vibration=...`` etc., each an array with one value per env (copied).
         """
-        m = self.meas
-        msq = self.msq if msq is None else msq
+        m = self.meas if row is None else self.meas[row]
+        q = self.msq if msq is None else msq
+        q = q if row is None else q[row]
+        cmd, freq = (self.command, self.frequency) if row is None else (self.command[row], self.frequency[row])
+        one = _copy if row is None else float  # a value per env
+
+        def term(v):
+            v = np.asarray(v, dtype=float)
+            return v.copy() if row is None else float(v[row])
+
         return {
-            "time": m[:, MEAS.time].copy(),
-            "tip_displacement": m[:, MEAS.tips].copy(),
-            "tip_dynamic": m[:, MEAS.tip_dynamic].copy(),
-            "normal_force": m[:, MEAS.normal].copy(),
-            "friction_force": m[:, MEAS.friction].copy(),
-            "radial_load": m[:, MEAS.radial_load].copy(),
-            "actuator_command": self.command + self.f_c,
-            "excitation_frequency": self.frequency.copy(),
-            "actuator_work": m[:, MEAS.energy_actuator].copy(),
-            "mean_square_tip": msq[:, :2].copy(),
-            "tip_amplitude_sq": msq[:, 2:].copy(),
+            "time": one(m[..., MEAS.time]),
+            "tip_displacement": m[..., MEAS.tips].copy(),
+            "tip_dynamic": m[..., MEAS.tip_dynamic].copy(),
+            "normal_force": m[..., MEAS.normal].copy(),
+            "friction_force": m[..., MEAS.friction].copy(),
+            "radial_load": one(m[..., MEAS.radial_load]),
+            "actuator_command": one(cmd + self.f_c),
+            "excitation_frequency": one(freq),
+            "actuator_work": one(m[..., MEAS.energy_actuator]),
+            "mean_square_tip": q[..., :2].copy(),
+            "tip_amplitude_sq": q[..., 2:].copy(),
             "energy": {
-                "input": m[:, MEAS.energy_input].copy(),
-                "friction": m[:, MEAS.energy_friction].copy(),
-                "material": m[:, MEAS.energy_material].copy(),
-                "stored": m[:, MEAS.energy_stored].copy(),
+                "input": one(m[..., MEAS.energy_input]),
+                "friction": m[..., MEAS.energy_friction].copy(),
+                "material": one(m[..., MEAS.energy_material]),
+                "stored": one(m[..., MEAS.energy_stored]),
             },
-            **{k: np.array(v, dtype=float) for k, v in reward_terms.items()},
+            **{k: term(v) for k, v in reward_terms.items()},
         }
 
-    def reset_infos(self) -> dict:
+    def reset_infos(self, row: int | None = None) -> dict:
         """``infos`` of envs just reset: zero tip measures and reward terms."""
         n = self.n_env
-        return self.infos(np.zeros((n, 4)), reward_vibration=np.zeros(n), reward_effort=np.zeros(n))
+        return self.infos(np.zeros((n, 4)), row, reward_vibration=np.zeros(n), reward_effort=np.zeros(n))
