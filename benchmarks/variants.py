@@ -2,11 +2,15 @@
 
     python benchmarks/variants.py NAME=GLOB [NAME=GLOB ...] [--out benchmarks/results_variants.json]
 
-Each GLOB matches run folders written by ``train.py``. Every run's final model and its
-best checkpoint are evaluated with the protocol of ``evaluate.py`` (the same 44
-frequencies, 3 s runs, last second measured, each in the env configuration the run was
-trained with), against the passive optimum of the same sweep. Prints one line per
-model and, per variant, the IQM with its bootstrap CI and the worst seed.
+Each GLOB matches run folders written by ``train.py`` (quote it, so that the shell does not
+expand it). Only folders holding ``model.zip`` or ``best_model/best_model.zip`` count as
+runs: anything else the glob matches, such as the ``seeds_summary_*.json`` that
+``train.py --seeds`` writes beside the run folders, is skipped and listed. Every run's
+final model and its best checkpoint (where present) are evaluated with the protocol of
+``evaluate.py`` (the same 48 frequencies, 44 of them in the band, 3 s runs, last second
+measured, each in the env configuration the run was trained with), against the passive
+optimum of the same sweep. Prints one line per model and, per variant, the IQM with its
+bootstrap CI and the worst seed; the JSON also records the command line and the wall time.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ from __future__ import annotations
 import argparse
 import glob
 import json
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -24,6 +29,9 @@ sys.path.insert(0, str(ROOT))
 import evaluate  # noqa: E402
 from agents.evaluation import EvalSettings, frequency_grid, passive_sweep  # noqa: E402
 from agents.model_eval import check_model_file, evaluate_model, physics_identity, physics_kwargs  # noqa: E402
+
+#: what makes a folder a run: its final model, its best checkpoint, or both
+MODEL_FILES = ("model.zip", "best_model/best_model.zip")
 
 
 def main(argv=None):
@@ -41,14 +49,23 @@ def main(argv=None):
         if "=" not in item:
             raise SystemExit(f"error: variant {item!r} must look like NAME=GLOB")
         name, pattern = item.split("=", 1)
-        runs = sorted(glob.glob(pattern))
+        matches = sorted(glob.glob(pattern))
+        runs = [m for m in matches if any((Path(m) / f).is_file() for f in MODEL_FILES)]
+        skipped = [m for m in matches if m not in runs]
+        if skipped:
+            print(f"{name}: skipped {len(skipped)} match(es) of {pattern!r} without {' or '.join(MODEL_FILES)}: "
+                  + ", ".join(skipped))
         if not runs:
-            raise SystemExit(f"error: variant {name}: no run folder matches {pattern!r}")
+            raise SystemExit(f"error: variant {name}: no run folder with a model matches {pattern!r}"
+                             + (f" (matched only {', '.join(skipped)})" if skipped else ""))
         plan.append((name, pattern, runs))
     # one physics for all variants and their passive optimum (as evaluate.py requires)
-    kws = {physics_identity(physics_kwargs(check_model_file(Path(r) / "model.zip").get("env_kwargs") or {})):
-           physics_kwargs(check_model_file(Path(r) / "model.zip").get("env_kwargs") or {})
-           for _, _, runs in plan for r in runs}
+    kws = {}
+    for _, _, runs in plan:
+        for r in runs:
+            model = next(Path(r) / f for f in MODEL_FILES if (Path(r) / f).is_file())
+            kw = physics_kwargs(check_model_file(model).get("env_kwargs") or {})
+            kws[physics_identity(kw)] = kw
     if len(kws) > 1:
         raise SystemExit(f"error: the variants were trained in different physics: {list(kws.values())}")
     physics = next(iter(kws.values()))
@@ -56,12 +73,13 @@ def main(argv=None):
     ref = best.band_peak
     ref_stress = best.band_peak_stress
     print(f"passive optimum: {best.params['damper_mass_kg']} kg, band peak {ref * 1e3:.3f} mm")
-    out = {"passive_optimum_band_peak_m": ref, "env_kwargs": physics, "variants": {}}
+    out = {"command": "python benchmarks/variants.py " + shlex.join(argv if argv is not None else sys.argv[1:]),
+           "passive_optimum_band_peak_m": ref, "env_kwargs": physics, "variants": {}}
     for name, pattern, runs in plan:
         rows = []
         for run in runs:
-            for which in ("model.zip", "best_model/best_model.zip"):
-                if not (Path(run) / which).exists():
+            for which in MODEL_FILES:
+                if not (Path(run) / which).is_file():
                     continue
                 fr = evaluate_model(str(Path(run) / which), freqs, in_band, settings, name)
                 pct = 100.0 * (fr.band_peak / ref - 1.0)
@@ -74,7 +92,7 @@ def main(argv=None):
                       f"{fr.peak_frequency:.1f} Hz  {pct:+.1f} %; root stress {fr.band_peak_stress / 1e6:.1f} MPa "
                       f"({spct:+.1f} %)", flush=True)
         summary = {}
-        for which in ("model.zip", "best_model/best_model.zip"):
+        for which in MODEL_FILES:
             p = [r["vs_passive_optimum_pct"] for r in rows if r["model"] == which]
             sp = [r["root_stress_vs_passive_optimum_pct"] for r in rows if r["model"] == which]
             if p:
