@@ -1,0 +1,393 @@
+"""The README's result tables, written from the committed result files.
+
+    python -m agents.readme_tables --check    # exit 1 with a diff when a README table differs
+    python -m agents.readme_tables --write    # rewrite the marked tables in README.md
+
+Each generated table sits in README.md between ``<!-- table: NAME -->`` and
+``<!-- /table -->``; ``TABLES`` maps NAME to the function that builds its markdown from
+the files in ``SOURCES[NAME]`` (paths relative to the repository root). Numbers are
+rounded here, once, from the stored values; a re-run that changes a result file changes
+the table, and ``--check`` (run by ``tests/docs``) fails until the README follows.
+"""
+
+from __future__ import annotations
+
+import argparse
+import difflib
+import json
+import re
+import sys
+from functools import cache
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
+MINUS = "\u2212"
+
+MARK = re.compile(r"(<!-- table: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /table -->)", re.S)
+
+
+# ------------------------------------------------------------------------ formatting
+def num(x: float, digits: int = 1, sign: bool = False) -> str:
+    """``x`` with ``digits`` decimals, a typographic minus, ``+`` when ``sign``; never "-0"."""
+    s = f"{x:+.{digits}f}" if sign else f"{x:.{digits}f}"
+    if float(s) == 0.0:
+        s = s.replace("-", "+" if sign else "")
+    return s.replace("-", MINUS)
+
+
+def pct(x: float, digits: int = 1) -> str:
+    return f"{num(x, digits, sign=True)} %"
+
+
+def bold(s: str, on: bool = True) -> str:
+    return f"**{s}**" if on else s
+
+
+def thousands(x: float) -> str:
+    return f"{x:,.0f}"
+
+
+def sig3(x: float) -> str:
+    """Three significant figures with thousands separators (10259 -> 10,300)."""
+    from math import floor, log10
+
+    d = floor(log10(abs(x))) - 2
+    return thousands(round(x, -d))
+
+
+def rtol_str(x: float) -> str:
+    m, e = f"{x:.0e}".split("e")
+    return f"{m}e{int(e)}"
+
+
+def _line(cells: list[str]) -> str:
+    return "|" + "|".join(f" {c} " if c else " " for c in cells) + "|"
+
+
+def table(header: list[str], rows: list[list[str]]) -> str:
+    lines = [_line(header), "|" + "---|" * len(header)] + [_line(r) for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+# ------------------------------------------------------------------------- sources
+@cache
+def load(rel: str) -> dict:
+    return json.loads((ROOT / rel).read_text())
+
+
+SUMMARY = "docs/results/summary.json"
+DISSIPATIVE = "docs/results/dissipative/summary.json"
+VARIANTS = "benchmarks/results_variants.json"
+OTHER_GRID = "benchmarks/results_other_grid.json"
+CONVERGENCE = "benchmarks/results_dissipative_convergence.json"
+PHYSICS = "benchmarks/results_physics.json"
+ENV = "benchmarks/results_env.json"
+
+
+def rows_by_name(rel: str) -> dict:
+    return {c["name"]: c for c in load(rel)["controllers"]}
+
+
+def mm(m: float, digits: int = 3) -> str:
+    return num(m * 1e3, digits)
+
+
+def mj(j: float, sign: bool = False) -> str:
+    return num(j * 1e3, 0, sign=sign)
+
+
+# --------------------------------------------------------------------------- tables
+#: (summary name, label, bold label, bold change) of the force actuator's baseline rows
+BASELINES = [
+    ("passive_optimum", "passive optimum ({mass:.2f} kg)", True, False),
+    ("scheduled_oracle", "scheduled passive oracle (best constant load per frequency)", False, False),
+    ("lyapunov_switching", "Lyapunov switching (Dupont et al. 1997)", False, False),
+    ("homogeneous_friction", "modulated homogeneous friction (Inaudi 1997)", False, False),
+    ("stick_release", "stick–release", False, False),
+    ("twice_per_cycle", "twice-per-cycle modulation", False, False),
+    ("synchronous_modulation", "synchronous modulation (Gaul & Nitsche 2000)", False, True),
+    ("scheduled_synchronous", "scheduled synchronous (oracle: the law's best candidate per frequency)", False, False),
+]
+
+#: the classical laws (not oracles, not passive), named as in the prose
+LAWS = {
+    "lyapunov_switching": "Lyapunov switching",
+    "homogeneous_friction": "homogeneous friction",
+    "synchronous_modulation": "synchronous",
+    "twice_per_cycle": "twice-per-cycle",
+    "stick_release": "stick–release",
+}
+
+
+def baselines() -> str:
+    c = rows_by_name(SUMMARY)
+    rows = []
+    for name, label, bold_label, bold_change in BASELINES:
+        r = c[name]
+        label = label.format(mass=c["passive_optimum"].get("damper_mass_kg", 0.0))
+        rows.append([
+            bold(label, bold_label),
+            mm(r["band_peak_tip_amplitude_m"]),
+            bold(pct(r["vs_passive_optimum_pct"]), bold_change),
+            num(r["band_peak_root_stress_pa"] / 1e6, 1),
+            f"{r['peak_frequency_hz']:.2f}",
+            f"{mj(r['friction_energy_per_cycle_at_peak_j'])} / {mj(r['actuator_work_per_cycle_at_peak_j'], sign=True)}",
+        ])
+    return table(["controller", "band-peak tip amplitude (mm)", "vs passive optimum", "root stress at the peak (MPa)",
+                  "peak at (Hz)", "friction / actuator work per cycle at the peak (mJ)"], rows)
+
+
+def _group_cells(iqm, ci, worst, per_seed, n, strong=False):
+    return [str(n), bold(f"{pct(iqm)} [{num(ci[0], 1, True)}, {num(ci[1], 1, True)}]", strong), pct(worst),
+            ", ".join(num(p, 1, True) for p in per_seed)]
+
+
+def agents() -> str:
+    c = rows_by_name(SUMMARY)
+    tip = load(VARIANTS)["variants"]["tip_only"]["summary"]["model.zip"]
+    rows = []
+    spec = [
+        ("sac", "SAC, per-cycle env: the default run (40k decisions, reward on tips and root stress)", True),
+        ("tip_only", "SAC, per-cycle env, tip-only reward (`stress_weight=0`), 40k", False),
+        ("untrained_sac", "its untrained networks (`untrained_sac`)", False),
+        ("sac_1ms", "SAC, 1 ms env (400k steps)", False),
+        ("sac_1ms_best", "SAC, 1 ms env, best checkpoints", False),
+        ("untrained_sac_1ms", "its untrained networks (`untrained_sac_1ms`)", False),
+    ]
+    for name, label, strong in spec:
+        if name == "tip_only":
+            cells = _group_cells(tip["iqm"], tip["ci95"], tip["worst"], tip["per_seed_pct"], tip["n"])
+            stress = tip["root_stress"]["iqm"]
+        else:
+            r = c[name]
+            cells = _group_cells(r["vs_passive_optimum_pct_iqm"], r["vs_passive_optimum_pct_ci95"],
+                                 r["vs_passive_optimum_pct_worst"], r["vs_passive_optimum_pct_per_seed"],
+                                 r["n_models"], strong)
+            stress = r["root_stress_vs_passive_optimum_pct_iqm"]
+        rows.append([bold(label, strong), *cells, bold(pct(stress), strong)])
+    return table(["agents (final models unless marked)", "seeds", "band peak vs passive optimum: IQM [95 % CI]",
+                  "worst seed", "per seed (%)", "root stress vs passive optimum, IQM"], rows)
+
+
+def other_grid() -> str:
+    g = load(OTHER_GRID)
+    rows = [[str(s), pct(a), pct(b), num(b - a, 1, True)]
+            for s, a, b in zip(g["seeds"], g["evaluation_grid_pct"], g["other_grid_pct"])]
+    rows.append(["IQM", pct(g["evaluation_grid_iqm_pct"]), pct(g["other_grid_iqm_pct"]),
+                 num(g["other_grid_iqm_pct"] - g["evaluation_grid_iqm_pct"], 1, True)])
+    rows.append(["worst seed", pct(max(g["evaluation_grid_pct"])), pct(g["other_grid_worst_pct"]), ""])
+    return table(["seed", "evaluation grid (48 frequencies)", f"other grid ({len(g['frequencies_hz'])} frequencies)",
+                  "difference (points)"], rows)
+
+
+def dissipative() -> str:
+    c = rows_by_name(DISSIPATIVE)
+    p = c["passive_optimum"]
+    rows = [[f"passive optimum ({p['damper_mass_kg']:.2f} kg)",
+             f"{mm(p['band_peak_tip_amplitude_m'])} mm, {pct(p['vs_passive_optimum_pct'])}",
+             mj(p["actuator_work_per_cycle_at_peak_j"]), num(p["actuator_power_at_peak_w"], 0)]]
+    best_law = min(LAWS, key=lambda n: c[n]["vs_passive_optimum_pct"])
+    labels = [("scheduled_oracle", "scheduled constant-command oracle"),
+              ("lyapunov_switching", "Lyapunov switching"), ("homogeneous_friction", "modulated homogeneous friction"),
+              ("synchronous_modulation", "synchronous modulation"), ("twice_per_cycle", "twice-per-cycle modulation"),
+              ("stick_release", "stick–release")]
+    for name, label in labels:
+        r = c[name]
+        rows.append([label, bold(pct(r["vs_passive_optimum_pct"]), name == best_law),
+                     mj(r["actuator_work_per_cycle_at_peak_j"]), num(r["actuator_power_at_peak_w"], 1)])
+    s, u = c["sac"], c["untrained_sac"]
+    lo, hi = s["vs_passive_optimum_pct_ci95"]
+    rows.append([f"SAC, per-cycle env, 40k decisions, tip-only reward, {s['n_models']} seeds",
+                 f"IQM {pct(s['vs_passive_optimum_pct_iqm'])} [{num(lo, 1, True)}, {num(hi, 1, True)}], per seed "
+                 + ", ".join(num(x, 1, True) for x in s["vs_passive_optimum_pct_per_seed"]),
+                 f"{mj(s['actuator_work_per_cycle_at_peak_j'])} (mean)", num(s["actuator_power_at_peak_w"], 1)])
+    lo, hi = u["vs_passive_optimum_pct_ci95"]
+    rows.append(["its untrained networks", f"IQM {pct(u['vs_passive_optimum_pct_iqm'])} [{num(lo, 1, True)}, "
+                 f"{num(hi, 1, True)}]", mj(u["actuator_work_per_cycle_at_peak_j"]),
+                 num(u["actuator_power_at_peak_w"], 1)])
+    return table(["controller (tuned or trained in this mode)", "band peak vs passive optimum",
+                  "actuator work per cycle at the peak (mJ)", "actuator mean power at the peak (W)"], rows)
+
+
+def modes() -> str:
+    f, d = rows_by_name(SUMMARY), rows_by_name(DISSIPATIVE)
+
+    def law_cell(c, strong):
+        n = min(LAWS, key=lambda k: c[k]["vs_passive_optimum_pct"])
+        r = c[n]
+        return (f"{LAWS[n]}, {bold(pct(r['vs_passive_optimum_pct']), strong)}, "
+                f"{mj(r['actuator_work_per_cycle_at_peak_j'], True)} mJ{' per cycle' if strong else ''} "
+                f"({num(r['actuator_power_at_peak_w'], 1, True)} W)")
+
+    def sac_cell(r, what):
+        return (f"{pct(r['vs_passive_optimum_pct_iqm'])} ({r['n_models']} seeds, {what}), "
+                f"{mj(r['actuator_work_per_cycle_at_peak_j'], True)} mJ ({num(r['actuator_power_at_peak_w'], 1, True)} W)")
+
+    rows = [["best tuned law", law_cell(f, True), law_cell(d, False)],
+            ["SAC, per-cycle env, 40k (IQM)", sac_cell(f["sac"], "the default reward"),
+             sac_cell(d["sac"], "tip-only reward")]]
+    return table(["", 'force actuator (`"semi-active"`)', "strictly dissipative"], rows)
+
+
+def convergence() -> str:
+    g = load(CONVERGENCE)
+    rows = {a: sorted((r for r in g["rows"] if r["actuation"] == a), key=lambda r: -r["substep_ms"])
+            for a in ("dissipative", "semi-active")}
+    used = g["env_dissipative_substep_ms"]
+    head = ["substep (ms)"] + [bold(f"{r['substep_ms']:g} (used)", True) if r["substep_ms"] == used
+                               else f"{r['substep_ms']:g}" for r in rows["dissipative"]]
+    body = [
+        ["tip amplitude, dissipative (mm)"] + [num(r["tip_amplitude_mm"], 3) for r in rows["dissipative"]],
+        ["friction per cycle, dissipative (mJ)"] + [num(r["friction_mj_per_cycle"], 0) for r in rows["dissipative"]],
+        ["tip amplitude, force actuator (mm)"] + [num(r["tip_amplitude_mm"], 3) for r in rows["semi-active"]],
+    ]
+    return table(head, body)
+
+
+def passive_sweep() -> str:
+    c = load(SUMMARY)["controllers"]
+    best = rows_by_name(SUMMARY)["passive_optimum"]["damper_mass_kg"]
+    sweep = sorted((r for r in c if r["name"].startswith("passive_0")), key=lambda r: r["params"]["damper_mass_kg"])
+    head = ["mass (kg)"] + [f"{r['params']['damper_mass_kg']:.2f}" for r in sweep]
+    body = [["band peak (mm)"] + [bold(mm(r["band_peak_tip_amplitude_m"]), r["params"]["damper_mass_kg"] == best)
+                                  for r in sweep]]
+    return table(head, body)
+
+
+def physics() -> str:
+    p = load(PHYSICS)
+    ours = p["ours_wall_per_sim_s"]
+    b = p["solve_ivp_best"]
+    rk = p["rk4_wall_per_sim_s_scaled"]
+    rows = [
+        ["ours: exact piecewise-linear exponential, 0.5 ms substeps", f"{num(ours * 1e3, 1)} ms",
+         f"**{p['ours_sim_s_per_wall_s']:.0f}** (goal ≥ 100)", "1"],
+        [f"`solve_ivp` {b['method']}, rtol {rtol_str(b['rtol'])}: the cheapest run that reaches 1 % "
+         f"({num(b['amp_err'] * 100, 2)} % off ours)", f"{b['wall']:.0f} s", f"{1 / b['wall']:.2g}",
+         f"{sig3(b['wall'] / ours)}× slower"],
+        [f"fixed-step RK4 (the seed's integrator) at its stability limit, h = {p['rk4_step_s'] * 1e6:.2f} µs",
+         f"{rk:.0f} s", f"{1 / rk:.2g}", f"{sig3(rk / ours)}× slower"],
+    ]
+    return table(["integrator, 1 s of response at 23.5 Hz", "wall time per simulated second", "simulated s per wall s",
+                  "ratio"], rows)
+
+
+def env() -> str:
+    e = load(ENV)
+    s = {r["actions"]: r for r in e["single_env"]}
+    v = {(r["actions"], r["num_envs"]): r for r in e["vector_env"]}
+    rows = [[f"single env through `gymnasium.make`, µs/step (Pendulum-v1: {s['smooth']['pendulum_us_per_step']:.1f} / "
+             f"{s['random']['pendulum_us_per_step']:.1f})",
+             f"{s['smooth']['damper_us_per_step']:.1f} (**{s['smooth']['ratio_damper_over_pendulum']:.1f}×** Pendulum)",
+             f"{s['random']['damper_us_per_step']:.1f} (**{s['random']['ratio_damper_over_pendulum']:.1f}×**)"]]
+    for n in sorted({k[1] for k in v}):
+        sm, rd = v[("smooth", n)], v[("random", n)]
+        rows.append([f"native vector env vs `SyncVectorEnv`, {n} envs",
+                     f"{thousands(sm['native_env_steps_per_s'])} vs {thousands(sm['sync_env_steps_per_s'])} steps/s "
+                     f"(**{sm['ratio_native_over_sync']:.1f}×**)",
+                     f"{thousands(rd['native_env_steps_per_s'])} vs {thousands(rd['sync_env_steps_per_s'])} "
+                     f"(**{rd['ratio_native_over_sync']:.1f}×**)"])
+    return table(["", "smooth actions", "random actions"], rows)
+
+
+TABLES = {
+    "baselines": baselines,
+    "agents": agents,
+    "other-grid": other_grid,
+    "dissipative": dissipative,
+    "modes": modes,
+    "dissipative-convergence": convergence,
+    "passive-sweep": passive_sweep,
+    "physics": physics,
+    "env": env,
+}
+
+SOURCES = {
+    "baselines": [SUMMARY],
+    "agents": [SUMMARY, VARIANTS],
+    "other-grid": [OTHER_GRID],
+    "dissipative": [DISSIPATIVE],
+    "modes": [SUMMARY, DISSIPATIVE],
+    "dissipative-convergence": [CONVERGENCE],
+    "passive-sweep": [SUMMARY],
+    "physics": [PHYSICS],
+    "env": [ENV],
+}
+
+
+# ----------------------------------------------------------------------- README I/O
+def generate() -> dict[str, str]:
+    """Every table's markdown, by name."""
+    load.cache_clear()
+    return {name: fn() for name, fn in TABLES.items()}
+
+
+def readme_tables(text: str) -> dict[str, str]:
+    """The marked tables of a README text, by name (a name marked twice raises ``ValueError``)."""
+    found: dict[str, str] = {}
+    for m in MARK.finditer(text):
+        if m["name"] in found:
+            raise ValueError(f"table {m['name']!r} is marked twice")
+        found[m["name"]] = m["body"]
+    return found
+
+
+def rewrite(text: str, tables: dict[str, str]) -> str:
+    """``text`` with each marked table replaced by ``tables[name]``."""
+
+    def sub(m):
+        if m["name"] not in tables:
+            raise ValueError(f"README marks an unknown table {m['name']!r}; known: {sorted(tables)}")
+        return m.group(1) + tables[m["name"]] + m.group(4)
+
+    return MARK.sub(sub, text)
+
+
+def problems(text: str, tables: dict[str, str] | None = None) -> list[str]:
+    """Differences between a README text and the generated tables: missing or unknown
+    markers, and a unified diff per table whose body differs. Empty when they agree."""
+    tables = generate() if tables is None else tables
+    found = readme_tables(text)
+    out = [f"table {n!r}: no <!-- table: {n} --> ... <!-- /table --> block in the README" for n in tables
+           if n not in found]
+    out += [f"table {n!r}: marked in the README but not generated (known: {sorted(tables)})" for n in found
+            if n not in tables]
+    for n in tables:
+        if n in found and found[n] != tables[n]:
+            diff = difflib.unified_diff(found[n].splitlines(), tables[n].splitlines(), f"README.md ({n})",
+                                        f"generated from {', '.join(SOURCES[n])}", lineterm="")
+            out.append("\n".join(diff))
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    mode = ap.add_mutually_exclusive_group(required=True)
+    mode.add_argument("--check", action="store_true", help="exit 1 with a diff when a README table differs")
+    mode.add_argument("--write", action="store_true", help="rewrite the marked tables in the README")
+    ap.add_argument("--readme", default=str(README), help="the README to check or rewrite (default: %(default)s)")
+    args = ap.parse_args(argv)
+    path = Path(args.readme)
+    text = path.read_text()
+    tables = generate()
+    if args.write:
+        new = rewrite(text, tables)
+        missing = [n for n in tables if n not in readme_tables(new)]
+        if new != text:
+            path.write_text(new)
+        print(f"{path}: {'rewrote' if new != text else 'unchanged,'} {len(tables) - len(missing)} tables"
+              + (f"; not marked in the README: {', '.join(missing)}" if missing else ""))
+        return 1 if missing else 0
+    bad = problems(text, tables)
+    for p in bad:
+        print(p)
+    if bad:
+        print(f"{path}: {len(bad)} table(s) differ from the result files; run python -m agents.readme_tables --write")
+        return 1
+    print(f"{path}: all {len(tables)} tables match the result files")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
