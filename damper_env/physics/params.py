@@ -146,8 +146,8 @@ class DamperParams:
             damper sits after the first of six 0.2 m reticules, i.e. at 0.2 m. It must
             fall on a node of the mesh.
         platform_offset: tangential distance from a blade's neutral axis to its contact
-            point on the platform, m. Not in the seed: 25 mm, half the pitch of a
-            48-blade disc at 0.4 m. Through it the platform's rotation moves the contact
+            point on the platform, m. Not in the seed: 25 mm, a round value near half
+            the pitch of a 48-blade disc at 0.4 m (pi * 0.4 / 48 = 26.2 mm). Through it the platform's rotation moves the contact
             radially, so in-phase blade motion also makes the damper slip.
         contact_damping_ratio: damping ratio zeta_c of dashpots in parallel with the
             contact springs, c = 2 zeta_c sqrt(k m), -. Not in the seed: 0.5. A point
@@ -200,14 +200,14 @@ class ExcitationParams:
         frequency: excitation frequency, Hz. Default 23.5 Hz, the band peak of the
             passive optimum.
         interblade_phase: phase lag of the right blade, rad. 2*pi*EO/N; default pi/2
-            (e.g. EO 6 on a 24-blade-pair sector). With 0 the platforms move together and
+            (e.g. EO 12 on the 48-blade disc). With 0 the platforms move together and
             the damper does nothing; with pi the motion is purely antisymmetric.
         rotor_speed: rotor speed Omega, rad/s. Seed's "frequency 50" read as the
             3000 rpm grid-synchronous speed, 2*pi*50.
         gravity_angle: angular position of the blade pair on the disc measured from top
             dead centre, rad. Gravity then acts on the damper with its radial and
-            tangential components (seed SE49/SE50); held fixed since m*g is 1/16000
-            of the centrifugal load at 3000 rpm.
+            tangential components (seed SE49/SE50); held fixed since m*g is 1/4026
+            of the centrifugal load m Omega^2 R at 3000 rpm and R = 0.4 m (g / (Omega^2 R)).
     """
 
     amplitude: float = 120.0
