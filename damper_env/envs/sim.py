@@ -249,35 +249,34 @@ class DamperSim:
         ``msq``: the step's tip measures (``step``; default the last step's), ``reward_terms``:
         ``reward_vibration=...`` etc., each an array with one value per env (copied).
         """
-        m = self.meas if row is None else self.meas[row]
         q = self.msq if msq is None else msq
-        q = q if row is None else q[row]
-        cmd, freq = (self.command, self.frequency) if row is None else (self.command[row], self.frequency[row])
-        one = _copy if row is None else float  # a value per env
-
-        def term(v):
-            v = np.asarray(v, dtype=float)
-            return v.copy() if row is None else float(v[row])
-
+        if row is None:
+            m, one, cmd, freq = self.meas, _copy, self.command, self.frequency
+            terms = {k: np.array(v, dtype=float) for k, v in reward_terms.items()}
+        else:  # a value per env is a float, a pair a (2,) array
+            m, q, one = self.meas[row], q[row], float
+            cmd, freq = self.command[row], self.frequency[row]
+            terms = {k: float(v[row]) for k, v in reward_terms.items()}
+        mt = m.T  # mt[column]: (n,) per env, or the env's float
         return {
-            "time": one(m[..., MEAS.time]),
+            "time": one(mt[MEAS.time]),
             "tip_displacement": m[..., MEAS.tips].copy(),
             "tip_dynamic": m[..., MEAS.tip_dynamic].copy(),
             "normal_force": m[..., MEAS.normal].copy(),
             "friction_force": m[..., MEAS.friction].copy(),
-            "radial_load": one(m[..., MEAS.radial_load]),
+            "radial_load": one(mt[MEAS.radial_load]),
             "actuator_command": one(cmd + self.f_c),
             "excitation_frequency": one(freq),
-            "actuator_work": one(m[..., MEAS.energy_actuator]),
+            "actuator_work": one(mt[MEAS.energy_actuator]),
             "mean_square_tip": q[..., :2].copy(),
             "tip_amplitude_sq": q[..., 2:].copy(),
             "energy": {
-                "input": one(m[..., MEAS.energy_input]),
+                "input": one(mt[MEAS.energy_input]),
                 "friction": m[..., MEAS.energy_friction].copy(),
-                "material": one(m[..., MEAS.energy_material]),
-                "stored": one(m[..., MEAS.energy_stored]),
+                "material": one(mt[MEAS.energy_material]),
+                "stored": one(mt[MEAS.energy_stored]),
             },
-            **{k: term(v) for k, v in reward_terms.items()},
+            **terms,
         }
 
     def reset_infos(self, row: int | None = None) -> dict:
