@@ -45,7 +45,7 @@ import math
 import numpy as np
 
 from ..physics.params import ScenarioParams, check_real
-from ._adapter import LinearSystem, linear_system
+from ._adapter import LinearSystem, frequency_range, linear_system, scenario_for
 from .aft import Basis, FaceLaw, face_forces
 
 __all__ = [
@@ -73,6 +73,8 @@ MAX_SAMPLES = 1 << 16
 SCHEDULE_SAMPLES = 4096
 #: relative tolerance of Newton's method on the gap harmonics (infinity norm)
 TOLERANCE = 1e-10
+#: accepted relative residual when a face opens (the dashpot's jump at closing, see ``_solve_anchored``)
+OPEN_TOLERANCE = 1e-5
 MAX_ITERATIONS = 40
 
 
@@ -359,13 +361,25 @@ class _Problem:
 
 
 def _newton(prob: _Problem, X0, tol=TOLERANCE, maxit=MAX_ITERATIONS):
-    """Damped Newton; returns (X, converged, relative residual, iterations, J, faces)."""
+    """Damped Newton; returns (X, converged, relative residual, iterations, J, faces).
+
+    Converged: the residual's infinity norm is below ``tol`` times the largest gap
+    harmonic, or, once a face opens somewhere in the period, below ``OPEN_TOLERANCE`` with
+    no halving of it over the last three iterations (the floor of the dashpot's jump).
+    """
     X = X0.copy()
-    scale = max(np.abs(prob.X_lin).max(), np.abs(X).max(), 1e-300)
     R, J, faces = prob.residual(X)
     r = np.abs(R).max()
+    scale = max(np.abs(X).max(), 1e-12)
     it = 0
+    history = [r / scale]
+
+    def opened(fs):
+        return any((f["status"] == 0).any() for f in fs)
+
     while it < maxit and r > tol * scale:
+        if len(history) > 3 and history[-1] <= OPEN_TOLERANCE and history[-1] > 0.5 * history[-4] and opened(faces):
+            return X, True, float(history[-1]), it, J, faces
         it += 1
         try:
             dX = np.linalg.solve(J, -R.ravel()).reshape(X.shape)
@@ -379,10 +393,26 @@ def _newton(prob: _Problem, X0, tol=TOLERANCE, maxit=MAX_ITERATIONS):
             if np.linalg.norm(Rt) < (1.0 - 1e-4 * t) * r2 or t < 1.0 / 64:
                 break
             t *= 0.5
-        rt = np.abs(Rt).max()
-        X, R, J, faces, r = Xt, Rt, Jt, ft, rt
-        scale = max(scale, np.abs(X).max())
-    return X, bool(r <= tol * scale), float(r / scale), it, J, faces
+        X, R, J, faces, r = Xt, Rt, Jt, ft, np.abs(Rt).max()
+        scale = max(np.abs(X).max(), 1e-12)
+        history.append(r / scale)
+    rel = float(r / scale)
+    return X, bool(r <= tol * scale or (rel <= OPEN_TOLERANCE and opened(faces))), rel, it, J, faces
+
+
+def _polish(prob: _Problem, X0):
+    """Levenberg-Marquardt (MINPACK, analytic Jacobian) from X0, for a residual Newton could
+    not bring down (an opening face); returns the same tuple as ``_newton``."""
+    import scipy.optimize
+
+    scale = max(np.abs(X0).max(), 1e-12)
+    fun = lambda x: prob.residual(x.reshape(X0.shape), False)[0].ravel() / scale  # noqa: E731
+    jac = lambda x: prob.residual(x.reshape(X0.shape))[1] / scale  # noqa: E731
+    out = scipy.optimize.root(fun, X0.ravel(), jac=jac, method="lm")
+    X = out.x.reshape(X0.shape)
+    R, J, faces = prob.residual(X)
+    r = float(np.abs(R).max() / max(np.abs(X).max(), 1e-12))
+    return X, r <= TOLERANCE, r, int(out.nfev), J, faces
 
 
 # ------------------------------------------------------------------------ input checks
@@ -394,19 +424,10 @@ def _check_int(name, value, low, high, extra=""):
     return int(value)
 
 
-class PhysicsOverrideError(ValueError, TypeError):
-    """A bad ``physics`` override (a ValueError, and a TypeError as the envs raise)."""
-
-
-def _scenario(damper_mass, excitation_amplitude, physics, semi_active: bool) -> ScenarioParams:
-    from ..envs.semi_active import make_config  # the env's validation, so the scenario is the env's
-
-    try:
-        cfg = make_config(damper_mass=damper_mass, excitation_amplitude=excitation_amplitude, physics=physics,
-                          actuation="semi-active" if semi_active else "passive")
-    except TypeError as err:
-        raise PhysicsOverrideError(f"physics={physics!r}: {err}") from err
-    return cfg.scenario
+def _scenario(damper_mass, excitation_amplitude, physics, semi_active: bool = False) -> ScenarioParams:
+    """The env's scenario for these arguments (``_adapter.scenario_for``)."""
+    del semi_active  # the passive and the semi-active envs build the same scenario
+    return scenario_for(damper_mass, excitation_amplitude, physics)
 
 
 def _check_schedule(schedule, max_load: float, H: int):
@@ -493,8 +514,6 @@ def _actuator_harmonics(sched, omega, H, f_c, max_load, tau):
 
 # ------------------------------------------------------------------------- public API
 def _setup(frequency, damper_mass, excitation_amplitude, physics, schedule, harmonics, samples):
-    from ..envs.semi_active import frequency_range
-
     sc = _scenario(damper_mass, excitation_amplitude, physics, schedule is not None)
     H = DEFAULT_HARMONICS if harmonics is None else _check_int("harmonics", harmonics, 1, MAX_HARMONICS)
     if samples is None:
@@ -504,7 +523,7 @@ def _setup(frequency, damper_mass, excitation_amplitude, physics, schedule, harm
         N = _check_int("samples", samples, 4 * H, MAX_SAMPLES, f" (at least 4 x harmonics = {4 * H})")
         user_n = True
     sched = None if schedule is None else _check_schedule(schedule, sc.actuator.max_load, H)
-    lo, hi = frequency_range(sc.band)
+    lo, hi = frequency_range(sc)
     freqs = frequency if isinstance(frequency, list) else [frequency]
     name = "frequencies[{}]" if isinstance(frequency, list) else "frequency"
     checked = [check_real(name.format(i), f, lo, hi) for i, f in enumerate(freqs)]
@@ -558,6 +577,15 @@ def _solve_anchored(sc, st, f, H, N, user_n, sched, X0=None, anchor=None):
             Xr, okr, *_ = _newton(problem(H, N, frac), Xr)
         done = attempt(Xr)
     X, ok, res, _, J, faces = best
+    if not ok:
+        opened = any((r["status"] == 0).any() for r in faces)
+        pol = _polish(prob, X)
+        its += pol[3]
+        if pol[2] < res:
+            X, ok, res, _, J, faces = pol
+        # where a face closes the contact dashpot's force c_n pdot jumps: a discontinuity of
+        # the residual, whose floor is about c_n pdot (2 / N) times a receptance; accept that
+        ok = ok or (opened and res <= OPEN_TOLERANCE)
     if not user_n and N < OPEN_SAMPLES and any((r["status"] == 0).any() for r in faces):
         # a face opens: its normal force has kinks and (through the dashpot) jumps; refine
         return _solve_anchored(sc, st, f, H, OPEN_SAMPLES, True, sched, X, anchor)
