@@ -310,7 +310,12 @@ class _Problem:
         self.Rog = Rog
         self.L = L
         self.nc = 2 * H + 1
+        # the stuck solution about the anchored sliders (f_nl = -k_t z, a constant): the start
+        f0 = np.zeros((4, self.nc))
+        f0[1::2, 0] = -ls.contact_stiffness[1::2] * self.anchor
+        self.X_stuck = self.X_lin - (L @ f0.ravel()).reshape(4, self.nc)
         self.dither = None
+        self.ripple_work = 0.0
         if ripple is not None:  # (hold s, ripple per unit command slope, command slope on the grid)
             hold, kappa, slope = ripple
             W = 2.0 * np.pi / hold
@@ -321,6 +326,9 @@ class _Problem:
             dw = np.abs(mu * (kc[0::2] + 1j * W * cc[0::2]) * gp[0::2] / kc[1::2])  # band half-width per N
             r = kappa * np.abs(slope(self.basis.theta))
             self.dither = [(dw[f] * r, dw[f] * r) for f in range(2)]
+            # the ripple's own work on the wedge, per period of the excitation
+            sq = np.mean(slope(self.basis.theta) ** 2)
+            self.ripple_work = 2.0 * np.pi / omega * sq * _ripple_power(st, hold, ls.scenario.actuator.time_constant)
 
     def forces(self, X, jacobian=True):
         res = []
@@ -462,6 +470,29 @@ def _check_schedule(schedule, max_load: float, H: int):
 HOLD_DITHER = True
 
 
+@functools.lru_cache(maxsize=16)
+def _ripple_power(st: _Statics, hold: float, tau: float, terms: int = 40) -> float:
+    """Mean power of the hold's ripple on the wedge per (N/s)^2 of command slope, W s^2 / N^2.
+
+    The held command minus the smooth one is, per unit slope, the sawtooth
+    sum_m (h / (pi m)) sin(2 pi m t / h) (mean -h / 2: the hold's delay); through the lag
+    each term is divided by 1 + i m W tau (W = 2 pi / h), and a radial force of amplitude
+    f at m W does the mean work -m W Im(H_rr) |f|^2 / 2 on the wedge, H_rr its radial
+    receptance in the stuck linear system. The actuator's work per excitation period is
+    then T mean(P'^2) times this sum; it goes into the contact dashpots and the blades.
+    """
+    ls = st.ls
+    W = 2.0 * np.pi / hold
+    e_r = st.rhs[:, 6]
+    total = 0.0
+    for m in range(1, terms + 1):
+        wm = m * W
+        h_rr = e_r @ np.linalg.solve(st.Ks - wm * wm * ls.mass + 1j * wm * st.Cs, e_r)
+        amp2 = (hold / (np.pi * m)) ** 2 / (1.0 + (wm * tau) ** 2)
+        total += 0.5 * wm * (-h_rr.imag) * amp2
+    return total
+
+
 def _hold_ripple(sched, omega, max_load, tau):
     """(hold, kappa, slope(theta)) of the ripple the zero-order hold leaves on the load, or None.
 
@@ -538,7 +569,7 @@ def _pad(X, H):
     return out
 
 
-def _solve_anchored(sc, st, f, H, N, user_n, sched, X0=None, anchor=None):
+def _solve_anchored(sc, st, f, H, N, user_n, sched, X0=None, anchor=None, quick=False):
     """Solve at f Hz with the slider anchors ``anchor`` (None: seated) from the guess X0
     (None: from a one-harmonic solution, which itself starts from the stuck linear one),
     with restarts that ramp the excitation level."""
@@ -566,13 +597,16 @@ def _solve_anchored(sc, st, f, H, N, user_n, sched, X0=None, anchor=None):
         return out[1]
 
     done = X0 is not None and attempt(X0)
+    if quick and not done:  # no restarts (the family's ends)
+        X, ok, res, _, J, faces = best
+        return _package(sc, st, prob, f, X, ok, res, its, J, faces, anchor)
     if not done:  # one harmonic first (robust), then all of them
         h1 = max(1, 0 if sched is None else sched[1].size)
         p1 = problem(h1, max(64, 4 * h1))
-        X1, ok1, *_ = _newton(p1, p1.X_lin)
+        X1, ok1, *_ = _newton(p1, p1.X_stuck)
         done = ok1 and attempt(_pad(X1, H))
     if not done:  # continuation in the excitation level from the stuck (linear) solution
-        Xr = problem(H, N, 0.1).X_lin
+        Xr = problem(H, N, 0.1).X_stuck
         for frac in np.linspace(0.1, 1.0, 10):
             Xr, okr, *_ = _newton(problem(H, N, frac), Xr)
         done = attempt(Xr)
@@ -628,7 +662,7 @@ def _solve_one(sc, st, f, H, N, user_n, sched, X0=None):
         for far in (-_FAR, _FAR):
             a = base.copy()
             a[face] = far
-            e = _solve_anchored(sc, st, f, H, N, user_n, sched, sol.gap_harmonics, a)
+            e = _solve_anchored(sc, st, f, H, N, user_n, sched, sol.gap_harmonics, a, quick=True)
             if e.converged:
                 ends.append(e.contact["slider"][face, 0])
                 tips.append(e.tip_amplitude)
@@ -661,7 +695,7 @@ def _package(sc, st, prob, f, X, ok, res, it, J, faces, anchor=None):
     p_act = basis.B @ p_harm
     v_r = prob.omega * (basis.D @ Q[ls.radial_dof])
     period = 2.0 * np.pi / prob.omega
-    w_act = float(period * np.mean(p_act * v_r))
+    w_act = float(period * np.mean(p_act * v_r)) + prob.ripple_work
     fric = np.array([float(np.sum(r["T"] * r["dz"])) for r in faces])
     sign = int(np.sign(np.linalg.slogdet(J)[0])) if J is not None else 0
     contact = {
