@@ -668,7 +668,8 @@ def _solve_one(sc, st, f, H, N, user_n, sched, X0=None):
                 tips.append(e.tip_amplitude)
         if len(ends) == 2:
             interval[face] = ends
-            if sched is not None and not ends[0] < base[face] < ends[1]:
+            tol = 1e-6 * (ends[1] - ends[0]) + 1e-15  # an anchor at an end (a passive touch) is admissible
+            if sched is not None and not ends[0] - tol <= base[face] <= ends[1] + tol:
                 chosen[face] = 0.5 * (ends[0] + ends[1])
     if np.any(chosen != base):
         new = _solve_anchored(sc, st, f, H, N, user_n, sched, sol.gap_harmonics, chosen)
