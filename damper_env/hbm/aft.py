@@ -30,11 +30,14 @@ The history-dependent mean. The composition of the N clamps over a period is its
 clamp, clamp(z, L, U) (found by a prefix scan in log2 N vectorised steps). If L = U some
 sample slips in each direction and the periodic slider is unique. If L < U every z in
 [L, U] is a periodic solution in which the face never slips: the stuck family, whose
-mean tangential force depends on history. We pick z* = clamp(z_anchor, L, U) with z_anchor
-the slider of the env's seated state (``core.initial_state``: the wedge's frictionless
-static equilibrium, tangential springs relaxed). That is the slider the env starts the
-settled warm-up with, and it keeps it as long as the face never slips; if the steady
-motion would make it slip, it moves to the nearest end of [L, U], as clamp does.
+mean tangential force depends on history. Here z* = clamp(z_anchor, L, U): the admissible
+slider nearest an anchor. ``solver._solve_one`` chooses the anchor to follow the env's
+history: for the passive damper the slider of the env's seated state
+(``core.initial_state``: the wedge's frictionless static equilibrium, tangential springs
+relaxed), which the settled warm-up starts from and keeps as long as the face never slips
+(the response grows from rest, so the face is pushed only to the nearest end of the
+interval); for a schedule, see there. Since [L, U] moves with z*, the admissible set of
+the whole solution is found by solving with anchors beyond both ends.
 
 Jacobian (analytic). Every sample's slider is set by its *anchor* a(i), the last sample at
 or before i (cyclically) that slipped or was open: z_i = y_a - sg_a w_a. So

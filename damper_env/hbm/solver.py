@@ -18,7 +18,8 @@ The unknowns are the gap harmonics only, 4 (2H + 1) reals (H harmonics), and the
 
 is solved by Newton's method with the analytic Jacobian I + R_c d f_nl / dX of
 ``aft.face_forces``. In stick f_nl is a constant (the slider), so a stuck face contributes
-the identity: the stuck damper's solution is X_lin, the linear frequency-domain solution.
+the identity: the stuck damper's solution is X_lin - R_c f_nl(sliders), the linear
+frequency-domain solution about the seated sliders, and every solve starts there.
 
 The actuator. The schedule P(theta) is clipped to [0, max_load] on a fine grid as the env
 clips each command, its harmonics are taken, and the achieved load is the command
@@ -27,6 +28,23 @@ of the 1 ms control loop, (1 - exp(-s h)) / (s h), and the actuator lag 1 / (1 +
 at s = i k w. The hold is exact for the periodic part of the held signal; the env's
 sampling also leaves components at 1 kHz +- k f, which the HBM omits.
 
+The hold also leaves a ripple at 1 kHz on the load (``_hold_ripple``), not periodic in the
+excitation period: it enters as a dither of each face's friction limit and as its own
+work on the wedge (``_ripple_power``).
+
+Where it differs from the time integrator (``benchmarks/hbm_crosscheck.py``):
+
+* the slider of a face that sticks throughout the steady state: every slider of an
+  interval gives a periodic solution, and the env's start transient picks one. The HBM
+  picks by a rule (``_solve_one``); started on the HBM's orbit, the time integrator stays
+  on it within 0.1 % (passive), so the differences at the settled start (passive up to
+  1.3 % off peak, the tuned law up to 3 %) are that history;
+* the 1 ms hold: its ripple modelled as a dither leaves 0.5-0.8 % (0.1 % with a 0.1 ms hold);
+* the env's slider in slip sits at s -+ w, ours at y -+ w (``aft``): a force jump of
+  c_t sdot when a face sticks again, which we do not have;
+* harmonics: 0.06 % at H = 7; the env's first-order hold of the excitation on 0.5 ms
+  substeps and its stick-slip location to 1/8 substep: below 0.1 %.
+
 Continuation (``frequency_response``): along increasing frequency, a secant predictor
 from the two previous solutions, with the step halved where Newton fails. Plain
 continuation in frequency suffices here because the friction-damped response of this
@@ -34,6 +52,11 @@ pair is single-valued in frequency (no turning points): at every converged point
 ``PeriodicSolution.jacobian_sign`` (the sign of det dR/dX) is recorded, and a fold
 between two grid points would flip it; it stays +1 along every sweep of the
 cross-check (``benchmarks/hbm_crosscheck.py``).
+
+Limits. No stability analysis: the HBM returns a periodic solution, not necessarily the one
+the time integrator settles to where several coexist. Seen at friction coefficients near
+tan(beta) = 1 (the wedge's self-locking limit), where at 23.8 and 27.3 Hz the solution found
+is not the one time marching reaches; none seen at the default mu = 0.3.
 """
 
 from __future__ import annotations

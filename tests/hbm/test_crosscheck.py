@@ -123,7 +123,6 @@ def test_stuck_damper_is_the_linear_solution(f):
     np.testing.assert_allclose(td["tip_amplitude"], exact, rtol=2e-3)
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("f", [23.0, 23.5])
 def test_opening_faces_orbit(f):
     """A schedule under which both faces open for 7-12 % of the period."""
