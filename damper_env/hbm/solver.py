@@ -99,6 +99,8 @@ TOLERANCE = 1e-10
 #: accepted relative residual when a face opens (the dashpot's jump at closing, see ``_solve_anchored``)
 OPEN_TOLERANCE = 1e-5
 MAX_ITERATIONS = 40
+#: Newton gives up when the residual fell by less than 10 % over this many iterations
+STALL = 8
 
 
 # ----------------------------------------------------------------------------- result
@@ -411,6 +413,8 @@ def _newton(prob: _Problem, X0, tol=TOLERANCE, maxit=MAX_ITERATIONS):
     while it < maxit and r > tol * scale:
         if len(history) > 3 and history[-1] <= OPEN_TOLERANCE and history[-1] > 0.5 * history[-4] and opened(faces):
             return X, True, float(history[-1]), it, J, faces
+        if len(history) > STALL and history[-1] > 0.9 * history[-1 - STALL]:
+            break  # no progress: leave it to the restarts
         it += 1
         try:
             dX = np.linalg.solve(J, -R.ravel()).reshape(X.shape)
@@ -629,8 +633,8 @@ def _solve_anchored(sc, st, f, H, N, user_n, sched, X0=None, anchor=None, quick=
         X1, ok1, *_ = _newton(p1, p1.X_stuck)
         done = ok1 and attempt(_pad(X1, H))
     if not done:  # continuation in the excitation level from the stuck (linear) solution
-        Xr = problem(H, N, 0.1).X_stuck
-        for frac in np.linspace(0.1, 1.0, 10):
+        Xr = problem(H, N, 0.25).X_stuck
+        for frac in (0.25, 0.5, 0.75, 1.0):
             Xr, okr, *_ = _newton(problem(H, N, frac), Xr)
         done = attempt(Xr)
     X, ok, res, _, J, faces = best
