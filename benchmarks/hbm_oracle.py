@@ -30,7 +30,7 @@ def main():
         r = optimal_periodic_schedule(f)
         passive = float(time_response(f)["tip_amplitude"].max())
         tuned = float(time_response(f, schedule=TUNED)["tip_amplitude"].max())
-        row = {"frequency_hz": f, "schedule_N": r.schedule, "hbm_mm": float(r.hbm_tip_amplitude.max() * 1e3),
+        row = {"frequency_hz": f, "schedule_N": r.schedule, "hbm_mm": float(r.hbm_tip_amplitude.max() * 1e3), "hbm_objective_mm": r.hbm_objective * 1e3,
                "time_mm": r.time_max_tip_amplitude * 1e3,
                "hbm_vs_time_pct": 100 * (r.hbm_tip_amplitude.max() / r.time_max_tip_amplitude - 1),
                "passive_time_mm": passive * 1e3, "tuned_law_time_mm": tuned * 1e3,
@@ -40,7 +40,7 @@ def main():
                "wall_time_s": round(r.wall_time_s, 1),
                "starts": [{"start": s, "end": e, "hbm_mm": v * 1e3} for s, e, v in r.starts]}
         rows.append(row)
-        print(f"{f} Hz: oracle {row['time_mm']:.4f} mm in time (HBM {row['hbm_mm']:.4f}, "
+        print(f"{f} Hz: oracle {row['time_mm']:.4f} mm in time (HBM {row['hbm_mm']:.4f}, worst over the family {row['hbm_objective_mm']:.4f}, "
               f"{row['hbm_vs_time_pct']:+.2f} %), passive {row['passive_time_mm']:.4f}, tuned law "
               f"{row['tuned_law_time_mm']:.4f}; {r.evaluations} HBM solves, {r.wall_time_s:.1f} s", flush=True)
     out = {"rows": rows, "wall_time_s": round(time.perf_counter() - t0, 1)}

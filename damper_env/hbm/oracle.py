@@ -5,7 +5,11 @@ schedules P(theta) = P0 + c1 cos theta + s1 sin theta + c2 cos 2 theta + s2 sin 
 ``SemiActiveDamperCycle-v0`` (harmonics=2), in that env's action bounds (P0 in
 [0, max_load], each c_k, s_k in [-max_load / 2, max_load / 2], the load clipped to
 [0, max_load]), through the env's 1 ms hold and actuator lag. Each objective value is an
-HBM steady state, solved as ``steady_state`` solves it; a bounded Powell search runs from
+HBM steady state, solved as ``steady_state`` solves it, and where a face sticks
+throughout, the worst tip amplitude over its admissible sliders (``tip_amplitude_range``):
+the env's start transient picks the slider, and an optimiser left with the HBM's choice
+seeks schedules where that choice is optimistic (at 25 Hz the verified amplitude was
+8 % above the HBM's). A bounded Powell search runs from
 several starts (the passive load, the tuned synchronous law, 1x modulations at four
 phases about 1.5 passive loads, a 2x one) and the best is then verified by time marching
 from the settled start (``verify.time_response``, the per-cycle protocol: 3 s, the last
@@ -37,6 +41,7 @@ class ScheduleOptimum:
     frequency: float
     schedule: dict  # {"mean": P0, "cos": [c1, c2], "sin": [s1, s2]}, N
     hbm_tip_amplitude: np.ndarray  # (2,) m, the HBM's at the optimum
+    hbm_objective: float  # m, the larger tip, the worst over a stuck face's admissible sliders
     time_tip_amplitude: np.ndarray | None  # (2,) m, verified by time marching (None if verify=False)
     passive_hbm_tip_amplitude: float  # m, larger blade, the damper on its own load
     actuator_work_per_cycle: float | None  # J, from the time verification
@@ -96,7 +101,11 @@ def optimal_periodic_schedule(frequency, *, damper_mass=0.2, excitation_amplitud
         count += 1
         sched = _check_schedule(_vector_to_schedule(np.clip(x, lo, hi)), P, H)
         sol = _solve_one(sc, st, f, H, N, False, sched)
-        return sol.max_tip_amplitude if sol.converged else 10.0 * passive.max_tip_amplitude
+        if not sol.converged:
+            return 10.0 * passive.max_tip_amplitude
+        # the worst over the stuck family: a face's slider is history's (``aft``), and an
+        # optimiser would otherwise seek the schedules whose chosen member is optimistic
+        return float(sol.tip_amplitude_range[:, 1].max())
 
     runs = []
     best = (np.inf, None)
@@ -127,7 +136,8 @@ def optimal_periodic_schedule(frequency, *, damper_mass=0.2, excitation_amplitud
                            schedule=sched)
         td_amp, w_act = td["tip_amplitude"], td["actuator_work_per_cycle"]
     return ScheduleOptimum(
-        frequency=f, schedule=sched, hbm_tip_amplitude=sol.tip_amplitude, time_tip_amplitude=td_amp,
+        frequency=f, schedule=sched, hbm_tip_amplitude=sol.tip_amplitude, hbm_objective=best[0],
+        time_tip_amplitude=td_amp,
         passive_hbm_tip_amplitude=passive.max_tip_amplitude, actuator_work_per_cycle=w_act, starts=runs,
         evaluations=count, wall_time_s=time.perf_counter() - t0,
     )
