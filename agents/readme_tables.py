@@ -83,6 +83,7 @@ OTHER_GRID = "benchmarks/results_other_grid.json"
 CONVERGENCE = "benchmarks/results_dissipative_convergence.json"
 PHYSICS = "benchmarks/results_physics.json"
 ENV = "benchmarks/results_env.json"
+HBM = "benchmarks/results_hbm.json"
 
 
 def rows_by_name(rel: str) -> dict:
@@ -291,6 +292,17 @@ def env() -> str:
     return table(["", "smooth actions", "random actions"], rows)
 
 
+def hbm() -> str:
+    h = load(HBM)
+    cases = [(f"passive {float(m):.2f} kg", r) for m, r in sorted(h["passive"].items(), key=lambda kv: float(kv[0]))]
+    cases.append(("tuned synchronous law (schedule, 1 ms hold)", h["tuned_synchronous_law"]))
+    rows = [[name, mm(r["band_peak_time_mm"] * 1e-3), mm(r["band_peak_hbm_mm"] * 1e-3),
+             pct(r["band_peak_error_pct"], 2), f"{num(r['max_abs_error_in_band_pct'], 2)} % ({r['at_hz']:.1f} Hz)",
+             f"{num(r['max_abs_error_out_of_band_pct'], 2)} %"] for name, r in cases]
+    return table(["design", "band peak, time marching (mm)", "band peak, HBM (mm)", "HBM error at the peak",
+                  "largest in-band error", "largest out-of-band error"], rows)
+
+
 TABLES = {
     "baselines": baselines,
     "agents": agents,
@@ -301,6 +313,7 @@ TABLES = {
     "passive-sweep": passive_sweep,
     "physics": physics,
     "env": env,
+    "hbm": hbm,
 }
 
 SOURCES = {
@@ -313,6 +326,7 @@ SOURCES = {
     "passive-sweep": [SUMMARY],
     "physics": [PHYSICS],
     "env": [ENV],
+    "hbm": [HBM],
 }
 
 

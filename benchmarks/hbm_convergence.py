@@ -51,7 +51,7 @@ def _errors(m, ref):
     return m
 
 
-def main():
+def main(out_path=None):
     out = {"reference": {"harmonics": REFERENCE[0], "samples": REFERENCE[1]}, "cases": {}}
     t0 = time.perf_counter()
     for name, kw in CASES.items():
@@ -79,7 +79,7 @@ def main():
             print(f"   H= 7 N={m['samples']:4d}  tip {m['tip_error_pct']:+7.3f} %  "
                   f"friction {m['friction_error_pct']:+7.3f} % ({m['friction_error_mJ']:+.3f} mJ)")
     out["wall_time_s"] = round(time.perf_counter() - t0, 1)
-    path = pathlib.Path(__file__).with_name("results_hbm_convergence.json")
+    path = pathlib.Path(out_path) if out_path else pathlib.Path(__file__).with_name("results_hbm_convergence.json")
     path.write_text(json.dumps(out, indent=1))
     print(f"wrote {path} in {out['wall_time_s']} s")
     return out
@@ -87,4 +87,8 @@ def main():
 
 if __name__ == "__main__":
     np.set_printoptions(precision=4)
-    main()
+    import argparse
+
+    ap = argparse.ArgumentParser(description=(__doc__ or "").strip().splitlines()[0])
+    ap.add_argument("--out", default=None, help="where to write the results (default: benchmarks/results_hbm_convergence.json)")
+    main(ap.parse_args().out)

@@ -189,7 +189,7 @@ def timing(freqs):
     return res
 
 
-def main():
+def main(out_path=None):
     freqs, in_band = frequency_grid()
     settings = EvalSettings()
     t0 = time.perf_counter()
@@ -204,10 +204,14 @@ def main():
         "timing_44_frequency_passive_response": timing(freqs),
     }
     out["wall_time_s"] = round(time.perf_counter() - t0, 1)
-    path = pathlib.Path(__file__).with_name("results_hbm.json")
+    path = pathlib.Path(out_path) if out_path else pathlib.Path(__file__).with_name("results_hbm.json")
     path.write_text(json.dumps(out, indent=1))
     print(f"wrote {path} in {out['wall_time_s']} s")
 
 
 if __name__ == "__main__":
-    main()
+    import argparse
+
+    ap = argparse.ArgumentParser(description=(__doc__ or "").strip().splitlines()[0])
+    ap.add_argument("--out", default=None, help="where to write the results (default: benchmarks/results_hbm.json)")
+    main(ap.parse_args().out)

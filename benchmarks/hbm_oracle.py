@@ -23,7 +23,7 @@ TUNED = {"mean": N0, "cos": [A * math.cos(PHI)], "sin": [-A * math.sin(PHI)]}
 FREQS = (22.6, 23.3, 23.6, 24.0, 25.0, 27.3)
 
 
-def main():
+def main(out_path=None):
     rows = []
     t0 = time.perf_counter()
     for f in FREQS:
@@ -44,10 +44,14 @@ def main():
               f"{row['hbm_vs_time_pct']:+.2f} %), passive {row['passive_time_mm']:.4f}, tuned law "
               f"{row['tuned_law_time_mm']:.4f}; {r.evaluations} HBM solves, {r.wall_time_s:.1f} s", flush=True)
     out = {"rows": rows, "wall_time_s": round(time.perf_counter() - t0, 1)}
-    path = pathlib.Path(__file__).with_name("results_hbm_oracle.json")
+    path = pathlib.Path(out_path) if out_path else pathlib.Path(__file__).with_name("results_hbm_oracle.json")
     path.write_text(json.dumps(out, indent=1))
     print(f"wrote {path}")
 
 
 if __name__ == "__main__":
-    main()
+    import argparse
+
+    ap = argparse.ArgumentParser(description=(__doc__ or "").strip().splitlines()[0])
+    ap.add_argument("--out", default=None, help="where to write the results (default: benchmarks/results_hbm_oracle.json)")
+    main(ap.parse_args().out)
