@@ -32,7 +32,7 @@ damper_env/SemiActiveDamper-v0:
 # cycles). stress_weight = 1 adds the root bending stress to the reward (tips and root
 # weighed alike). 10 seeds of this default (README, Results): band-peak tip IQM -27.6 %
 # [-28.7, -26.5] and root stress IQM -25.4 % against the passive optimum, worst seed -25.1 %;
-# 350 s alone on one core.
+# 288 s alone on one core (after the module split; 350 s at cdd49e5).
 # The tip-only reward (stress_weight 0) gave -27.3 % [-29.2, -24.1] with root stress +7.0 %,
 # and at 20k decisions -22.6 % (the weak seeds improve most with the longer run).
 # gSDE was no better on one seed, so white noise: here it perturbs a whole cycle's load
