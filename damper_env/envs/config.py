@@ -13,6 +13,13 @@ import numpy as np
 
 from ..physics.model import pair_frequencies
 from ..physics.params import GRAVITY, ScenarioParams, check_real
+from ..physics.scenario import (
+    FREQ_BOUND,
+    MAX_STATIC_DEFLECTION,  # noqa: F401  (re-exported: semi_active and tests import it from here)
+    apply_overrides,
+    frequency_range,
+    max_excitation_amplitude,
+)
 
 __all__ = [
     "EnvConfig",
@@ -44,8 +51,6 @@ PLATFORM_REF = 1.0e-4
 OMEGA_REF = 2.0 * math.pi * 25.0
 #: bound of the scaled vibration signals; a state beyond it is reported as a divergence
 OBS_BOUND = 1.0e4
-#: bound of the scaled excitation frequency (band mapped to [-1, 1])
-FREQ_BOUND = 50.0
 
 # --------------------------------------------------------------------- the core's substeps
 #: default substep of the physics core, s
@@ -71,9 +76,6 @@ MAX_ELEMENTS = 60
 MIN_CONTROL_PERIOD = 5.0e-5
 #: most substeps a reset's warm-up may take (60 s at the shortest control period)
 MAX_WARMUP_SUBSTEPS = 1_200_000
-#: static tip deflection, as a fraction of the blade length, of the largest accepted
-#: excitation (see ``max_excitation_amplitude``)
-MAX_STATIC_DEFLECTION = 1.0 / 250.0
 #: half-width added on each side of the first-pair resonance interval, Hz
 RESONANCE_MARGIN = 0.5
 #: accepted values of ``actuation`` and ``start``
@@ -82,7 +84,9 @@ STARTS = ("settled", "rest")
 #: the keys ``reset(options=...)`` accepts
 RESET_OPTIONS = ("excitation_frequency", "start")
 
-_PHYSICS_GROUPS = ("beam", "damper", "excitation", "actuator")
+# the physics overrides and the accepted amplitude and frequency ranges are shared with the
+# harmonic-balance solver: damper_env.physics.scenario (re-exported here)
+_apply_overrides = apply_overrides
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,36 +112,6 @@ class EnvConfig:
         return self.scenario.band
 
 
-def _apply_overrides(sc: ScenarioParams, physics: dict | None) -> ScenarioParams:
-    """Apply ``{"damper": {"friction_coefficient": 0.5}, "material_loss": 1e-4, ...}``."""
-    if physics is None:
-        return sc
-    if not isinstance(physics, dict):
-        raise TypeError(f"physics must be a dict of overrides, got {type(physics).__name__}")
-    top = {}
-    for key, val in physics.items():
-        if key in _PHYSICS_GROUPS:
-            group = getattr(sc, key)
-            if not isinstance(val, dict):
-                raise TypeError(f"physics[{key!r}] must be a dict, got {type(val).__name__}")
-            names = {f.name for f in dataclasses.fields(group)}
-            for k in val:
-                if k not in names:
-                    raise TypeError(f"unknown physics parameter {key}.{k}; known: {sorted(names)}")
-            if key == "damper" and "mass" in val:
-                raise TypeError(
-                    f"physics['damper']['mass']={val['mass']!r} is not an override: set the mass with damper_mass"
-                )
-            top[key] = dataclasses.replace(group, **val)
-        elif key in ("material_loss", "band"):
-            top[key] = val
-        else:
-            raise TypeError(
-                f"unknown physics override {key!r}; known: {list(_PHYSICS_GROUPS) + ['material_loss', 'band']}"
-            )
-    return dataclasses.replace(sc, **top)
-
-
 def check_bool(name: str, value) -> bool:
     """Return ``value`` as a bool if it is a Python or numpy bool; else raise ``TypeError``.
 
@@ -147,31 +121,6 @@ def check_bool(name: str, value) -> bool:
         return bool(value)
     raise TypeError(f"{name}={value!r} must be a bool (True or False), got {type(value).__name__}")
 
-
-def max_excitation_amplitude(sc: ScenarioParams) -> float:
-    """Largest accepted ``excitation_amplitude`` (N/m) for the scenario's blade.
-
-    The uniform load q whose static tip deflection q L^4 / (8 E I) is ``MAX_STATIC_DEFLECTION``
-    (L / 250) of the blade length: 2.6 kN/m by default, 22 x the default 120 N/m. At
-    resonance with the damper released the tip amplitude is about 28 x the static deflection
-    (material damping 1.8 %), i.e. 11 % of the blade length at this load. Beyond that the
-    linear (small-deflection) beam model means nothing, and around 3e4 N/m the computed tip
-    moves more than the blade length (a ``DivergenceError``).
-    """
-    b = sc.beam
-    return MAX_STATIC_DEFLECTION * b.length * 8.0 * b.youngs_modulus * b.second_moment / b.length**4
-
-
-def frequency_range(band: tuple[float, float]) -> tuple[float, float]:
-    """(low, high) of the accepted excitation frequencies, Hz, as ``check_real`` bounds (low open).
-
-    The scaled frequency obs[7] = (2 f - lo - hi) / (hi - lo) must stay within +-``FREQ_BOUND``:
-    f within the band's centre +- FREQ_BOUND half-widths, and above 0 (for the default
-    22-29 Hz band: (0, 200.5] Hz).
-    """
-    lo, hi = band
-    c, w = 0.5 * (lo + hi), 0.5 * (hi - lo)
-    return max(0.0, c - FREQ_BOUND * w), c + FREQ_BOUND * w
 
 
 def load_range(sc: ScenarioParams) -> tuple[float, float]:

@@ -32,14 +32,10 @@ import numpy as np
 from ..physics import element_matrices
 from ..physics import model as _model
 from ..physics.params import GRAVITY, ScenarioParams, check_real
+from ..physics.scenario import apply_overrides, max_excitation_amplitude
+from ..physics.scenario import frequency_range as _frequency_range
 
 __all__ = ["LinearSystem", "linear_system", "scenario_for", "frequency_range", "PhysicsOverrideError"]
-
-_GROUPS = ("beam", "damper", "excitation", "actuator")
-#: as the envs: the largest accepted excitation's static tip deflection is L / 250
-_MAX_STATIC_DEFLECTION = 1.0 / 250.0
-#: as the envs: accepted frequencies lie within the band's centre +- 50 half-widths
-_FREQ_BOUND = 50.0
 
 
 class PhysicsOverrideError(ValueError, TypeError):
@@ -49,40 +45,15 @@ class PhysicsOverrideError(ValueError, TypeError):
 def scenario_for(damper_mass=0.2, excitation_amplitude=None, physics=None) -> ScenarioParams:
     """The scenario the envs build from these arguments (``envs.semi_active.make_config``).
 
-    The same overrides and checks, written here so that the solver does not import the envs
-    (whose package pulls in stable-baselines3 and torch, 25 s on a loaded machine);
+    The overrides and ranges are the envs' own (``damper_env.physics.scenario``), so the
+    solver need not import the envs (whose package pulls in stable-baselines3 and torch);
     ``tests/hbm`` checks that both give the same scenario. Bad values raise ``ValueError``
     naming the argument, the value and what is allowed.
     """
-    sc = ScenarioParams()
-    if physics is not None:
-        if not isinstance(physics, dict):
-            raise PhysicsOverrideError(f"physics={physics!r} must be a dict of overrides, e.g. "
-                                       "{'damper': {'friction_coefficient': 0.5}, 'material_loss': 1e-4}")
-        top = {}
-        for key, val in physics.items():
-            if key in _GROUPS:
-                group = getattr(sc, key)
-                if not isinstance(val, dict):
-                    raise PhysicsOverrideError(f"physics[{key!r}]={val!r} must be a dict")
-                names = {f.name for f in dataclasses.fields(group)}
-                for k in val:
-                    if k not in names:
-                        raise PhysicsOverrideError(f"unknown physics parameter {key}.{k}; known: {sorted(names)}")
-                if key == "damper" and "mass" in val:
-                    raise PhysicsOverrideError(f"physics['damper']['mass']={val['mass']!r} is not an override: "
-                                               "set the mass with damper_mass")
-                top[key] = dataclasses.replace(group, **val)
-            elif key in ("material_loss", "band"):
-                top[key] = val
-            else:
-                raise PhysicsOverrideError(f"unknown physics override {key!r}; known: "
-                                           f"{list(_GROUPS) + ['material_loss', 'band']}")
-        sc = dataclasses.replace(sc, **top)
+    sc = apply_overrides(ScenarioParams(), physics, error=PhysicsOverrideError)
     mass = check_real("damper_mass", damper_mass, 0.0, 10.0)
     exc = sc.excitation
-    b = sc.beam
-    a_max = _MAX_STATIC_DEFLECTION * b.length * 8.0 * b.youngs_modulus * b.second_moment / b.length**4
+    a_max = max_excitation_amplitude(sc)
     if excitation_amplitude is not None:
         if "amplitude" in ((physics or {}).get("excitation") or {}):
             raise ValueError(f"excitation_amplitude={excitation_amplitude!r} and physics['excitation']"
@@ -101,9 +72,7 @@ def scenario_for(damper_mass=0.2, excitation_amplitude=None, physics=None) -> Sc
 
 def frequency_range(sc: ScenarioParams) -> tuple[float, float]:
     """(low, high) of the accepted excitation frequencies, Hz (low open), as the envs accept."""
-    lo, hi = sc.band
-    c, w = 0.5 * (lo + hi), 0.5 * (hi - lo)
-    return max(0.0, c - _FREQ_BOUND * w), c + _FREQ_BOUND * w
+    return _frequency_range(sc.band)
 
 
 @dataclass(frozen=True, eq=False)
