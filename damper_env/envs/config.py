@@ -13,6 +13,7 @@ import numpy as np
 
 from ..physics.model import pair_frequencies
 from ..physics.params import GRAVITY, ScenarioParams, check_real
+from .contexts import ContextSpec, check_context, make_contexts
 from ..physics.scenario import (
     FREQ_BOUND,
     MAX_STATIC_DEFLECTION,  # noqa: F401  (re-exported: semi_active and tests import it from here)
@@ -81,8 +82,12 @@ RESONANCE_MARGIN = 0.5
 #: accepted values of ``actuation`` and ``start``
 ACTUATIONS = ("semi-active", "dissipative", "passive")
 STARTS = ("settled", "rest")
+#: accepted values of ``reward_normalization``: None, or "excitation": the vibration (and
+#: stress) terms divided by (excitation_amplitude / the scenario's amplitude)^2, so that a
+#: response proportional to the excitation level scores alike at every level (contexts)
+REWARD_NORMALIZATIONS = (None, "excitation")
 #: the keys ``reset(options=...)`` accepts
-RESET_OPTIONS = ("excitation_frequency", "start")
+RESET_OPTIONS = ("excitation_frequency", "start", "context")
 
 # the physics overrides and the accepted amplitude and frequency ranges are shared with the
 # harmonic-balance solver: damper_env.physics.scenario (re-exported here)
@@ -106,6 +111,9 @@ class EnvConfig:
     resonance_window: tuple[float, float] | None = None
     feedforward: tuple[float, float, float] | None = None  # (mean N, amplitude N, phase rad)
     substep: float = SUBSTEP  # s, the core's step: control_period / substeps
+    contexts: ContextSpec | None = None  # ``contexts``: what reset draws (damper_env.envs.contexts)
+    observe_context: bool = False  # the observation appends the scaled context
+    reward_normalization: str | None = None  # "excitation": tip terms in units of the nominal level
 
     @property
     def frequency_band(self) -> tuple[float, float]:
@@ -156,6 +164,9 @@ def make_config(
     resonance_fraction: float = 0.0,
     feedforward: dict | None = None,
     physics: dict | None = None,
+    contexts=None,
+    observe_context: bool = False,
+    reward_normalization: str | None = None,
 ) -> EnvConfig:
     """Validate the env arguments (see ``SemiActiveDamperEnv``) and build the config."""
     if not isinstance(actuation, str) or actuation not in ACTUATIONS:
@@ -222,6 +233,15 @@ def make_config(
     rf = check_real("resonance_fraction", resonance_fraction, 0.0, 1.0, low_open=False)
     window = resonance_window(sc) if rf > 0.0 else None
     ff = _check_feedforward(feedforward, sc.actuator.max_load, actuation)
+    spec = make_contexts(contexts, sc)
+    observe_context = check_bool("observe_context", observe_context)
+    if observe_context and spec is None:
+        raise ValueError("observe_context=True needs contexts (None gives no context to observe); e.g. "
+                         "contexts='envelope'")
+    if spec is not None:
+        check_context(spec.base(), sc)
+    if reward_normalization not in REWARD_NORMALIZATIONS:
+        raise ValueError(f"reward_normalization={reward_normalization!r} must be one of {list(REWARD_NORMALIZATIONS)}")
     return EnvConfig(
         scenario=sc,
         actuation=actuation,
@@ -236,6 +256,9 @@ def make_config(
         resonance_window=window,
         feedforward=ff,
         substep=dt / n_sub,
+        contexts=spec,
+        observe_context=observe_context,
+        reward_normalization=reward_normalization,
     )
 
 
@@ -307,4 +330,19 @@ def _reset_options(cfg: EnvConfig, options: dict | None, rng: np.random.Generato
     start = options.get("start", cfg.start)
     if not isinstance(start, str) or start not in STARTS:
         raise ValueError(f"start={start!r} must be 'settled' or 'rest'")
+    if "context" in options and cfg.contexts is None:
+        raise ValueError(f"options['context']={options['context']!r} needs an env built with contexts (e.g. "
+                         "contexts={'friction_coefficient': 0.3} or 'envelope'); this env has contexts=None")
     return freq, start
+
+
+def draw_context(cfg: EnvConfig, options: dict | None, rng: np.random.Generator) -> dict | None:
+    """The episode's full context (``contexts``), drawn from ``rng`` after the frequency and phase
+    draws, with the values pinned by ``options["context"]``; None when the env has no contexts."""
+    spec = cfg.contexts
+    if spec is None:
+        return None
+    pinned = spec.check_pinned(options["context"]) if options and "context" in options else None
+    ctx = spec.draw(rng, pinned)
+    check_context(ctx, cfg.scenario)
+    return ctx

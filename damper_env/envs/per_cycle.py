@@ -17,7 +17,7 @@ from ..physics.stress import (  # root_stress*, STRESS_REF: moved to physics.str
     root_stress_coefficients,
 )
 from .actions import action_array, action_for_load
-from .config import TIP_REF, EnvConfig, _reset_options, make_config
+from .config import TIP_REF, EnvConfig, _reset_options, draw_context, make_config
 from .cycle import (  # cycle_weights: moved to cycle; re-exported for existing imports
     COL_STRESS,
     COL_TIME,
@@ -32,6 +32,7 @@ from .cycle import (  # cycle_weights: moved to cycle; re-exported for existing 
     sample_rows,
 )
 from .render import RenderMixin
+from .contexts import CONTEXT_NAMES
 from .sim import OBS_FREQUENCY, OBS_LOAD, DamperSim, obs_space
 
 __all__ = [
@@ -208,6 +209,9 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         warmup: float = 2.0,
         resonance_fraction: float = 0.0,
         physics: dict | None = None,
+        contexts=None,
+        observe_context: bool = False,
+        reward_normalization: str | None = None,
         harmonics: int = 2,
         effort_weight: float = 0.0,
         stress_weight: float = 0.0,
@@ -222,7 +226,8 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
             damper_mass=damper_mass, excitation_frequency=excitation_frequency,
             excitation_amplitude=excitation_amplitude, actuation=actuation, n_elements=n_elements,
             control_period=CONTROL_PERIOD, start=start, warmup=warmup, resonance_fraction=resonance_fraction,
-            physics=physics,
+            physics=physics, contexts=contexts, observe_context=observe_context,
+            reward_normalization=reward_normalization,
         )
         if excitation_frequency is not None:
             check_real("excitation_frequency", excitation_frequency, MIN_FREQUENCY, None, low_open=False)
@@ -232,14 +237,18 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         n_act = 1 + 2 * self.harmonics
         self.action_space = spaces.Box(-1.0, 1.0, shape=(n_act,), dtype=np.float32)
         base = obs_space(False)  # the 1 ms env's bounds of its load and frequency
-        n_obs = N_FEATURES + 1 + n_act + 1
+        n_ctx = len(CONTEXT_NAMES) if self.cfg.observe_context else 0
+        n_obs = N_FEATURES + 1 + n_act + 1 + n_ctx
         low = np.full(n_obs, -FEATURE_BOUND, dtype=np.float32)
         high = np.full(n_obs, FEATURE_BOUND, dtype=np.float32)
         i_load = N_FEATURES
         low[i_load], high[i_load] = base.low[OBS_LOAD], base.high[OBS_LOAD]
         low[i_load + 1 : i_load + 1 + n_act] = -1.0
         high[i_load + 1 : i_load + 1 + n_act] = 1.0
-        low[-1], high[-1] = base.low[OBS_FREQUENCY], base.high[OBS_FREQUENCY]
+        self._i_freq = i_freq = i_load + 1 + n_act
+        low[i_freq], high[i_freq] = base.low[OBS_FREQUENCY], base.high[OBS_FREQUENCY]
+        if n_ctx:
+            low[i_freq + 1 :], high[i_freq + 1 :] = self.cfg.contexts.scale_bounds()
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self._i_load = i_load
         self._coef = root_stress_coefficients(self.cfg.scenario)
@@ -283,6 +292,9 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         freq, start = _reset_options(cfg, options, self.np_random)
         freq = check_real("excitation_frequency", freq, MIN_FREQUENCY, None, low_open=False)
         self.np_random.uniform(0.0, 2 * np.pi)  # the 1 ms env's phase draw, unused here
+        ctx = draw_context(cfg, options, self.np_random)
+        if ctx is not None:
+            self.sim.set_context(0, ctx)
         # theta = omega t + phase; the warm-up ends at t_warm and the sim's clock restarts there
         n_warm = int(round(cfg.warmup / self.sim.model.substep)) if (start == "settled" and cfg.warmup > 0) else 0
         t_warm = n_warm * self.sim.model.substep
@@ -308,6 +320,9 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         vib = -(ms[0] + ms[1]) / TIP_REF**2
         eff = -self.effort_weight * float(np.sum((a - self._prev) ** 2)) if self.effort_weight else 0.0
         strs = -self.stress_weight * float(self._mss.sum()) / STRESS_REF**2 if self.stress_weight else 0.0
+        if self.sim.reward_weight is not None:  # reward_normalization
+            vib *= float(self.sim.reward_weight[0])
+            strs *= float(self.sim.reward_weight[0])
         self._prev = a
         self._fill_prev()
         obs, info = self._observe(vib, eff, strs)
@@ -332,7 +347,10 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         lo, hi = self.observation_space.low, self.observation_space.high
         il = self._i_load
         f[il] = np.clip(obs_load.mean(), lo[il], hi[il])
-        f[-1] = np.clip(sim.obs[0, OBS_FREQUENCY], lo[-1], hi[-1])
+        i_f = self._i_freq
+        f[i_f] = np.clip(sim.obs[0, OBS_FREQUENCY], lo[i_f], hi[i_f])
+        if self.cfg.observe_context:
+            f[i_f + 1 :] = sim.observed_context()[0]
         np.clip(f[:N_FEATURES], -FEATURE_BOUND, FEATURE_BOUND, out=f[:N_FEATURES])  # float32 rounding at the bound only
         self._fill_prev()
         self._carry = allr[-2:].copy()
@@ -342,7 +360,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
             "tip_history": rows[:, COL_TIPS].copy(),
             "root_stress_history": rows[:, COL_STRESS].copy(),
             "radial_load_history": meas[:, MEAS.radial_load].copy(),
-            "load_command_history": cmds if sim.semi_active else np.full(n, sim.f_c),
+            "load_command_history": cmds if sim.semi_active else np.full(n, sim.passive_load(0)),
             "friction_force_history": meas[:, MEAS.friction].copy(),
         }
         self._ms = ms

@@ -13,7 +13,7 @@ EXAGGERATION = 30.0
 
 def _blade_shape(sim, i: int, side: int):
     """(x, y) of a blade's axis in m, deflection exaggerated; root at y = 0."""
-    m = sim.model
+    m = sim.model_of(i)
     sc = m.scenario
     ne = sc.n_elements
     off = side * 2 * ne
@@ -40,7 +40,7 @@ def draw_frame(sim, i: int) -> np.ndarray:
         ax.plot(x0 + w, y, color=col, lw=4, solid_capstyle="round")
         j = sc.platform_node
         ax.plot([x0 + w[j] - 0.06, x0 + w[j] + 0.06], [yp, yp], color=col, lw=3)
-    normal, friction, _ = contact_forces(sim.model, sim.states[i : i + 1])
+    normal, friction, _ = contact_forces(sim.model_of(i), sim.states[i : i + 1])
     n = sim.model.n_dof
     ud, vd = sim.states[i, n - 2] * EXAGGERATION, sim.states[i, n - 1] * EXAGGERATION
     wedge = np.array([[-0.08, 0.0], [0.0, 0.05], [0.08, 0.0], [-0.08, 0.0]])

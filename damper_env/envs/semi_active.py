@@ -27,6 +27,7 @@ from .config import (  # noqa: F401  (moved to config; re-exported for existing 
     EnvConfig,
     _reset_options,
     check_bool,
+    draw_context,
     draw_frequency,
     frequency_range,
     load_range,
@@ -215,7 +216,7 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
         self.render_mode = render_mode
         self.sim = DamperSim(self.cfg, 1)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
-        self.observation_space = obs_space(self.cfg.privileged)
+        self.observation_space = obs_space(self.cfg.privileged, self.cfg.contexts if self.cfg.observe_context else None)
         self.frequency_band = self.cfg.frequency_band
         self._renderer = None
         self._a = np.zeros(1)
@@ -232,6 +233,9 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
         super().reset(seed=seed)
         freq, start = _reset_options(self.cfg, options, self.np_random)
         phase0 = float(self.np_random.uniform(0.0, 2 * np.pi))
+        ctx = draw_context(self.cfg, options, self.np_random)
+        if ctx is not None:
+            self.sim.set_context(0, ctx)
         self.sim.reset_index(0, freq, phase0, start)
         return self._observe(self.sim.reset_infos(row=0))
 

@@ -11,6 +11,7 @@ from ..physics import core, state
 from ..physics.fields import MEAS
 from ..physics.model import DamperModel, build_model
 from .actions import action_for_load, load_for_action
+from .contexts import CONTEXT_NAMES, matrix_scenario, nominal_context
 from .config import (
     FREQ_BOUND,
     OBS_BOUND,
@@ -37,10 +38,16 @@ OBS_COS = OBS_FIELDS.index("phase_cos")
 OBS_FREQUENCY = OBS_FIELDS.index("excitation_frequency")
 
 
-def obs_space(privileged: bool) -> spaces.Box:
-    """The 1 ms observation space (``SemiActiveDamperEnv``, Observation Space)."""
+def obs_space(privileged: bool, contexts=None) -> spaces.Box:
+    """The 1 ms observation space (``SemiActiveDamperEnv``, Observation Space); ``contexts``: the
+    ``ContextSpec`` of an env with ``observe_context=True``, whose scaled context is appended."""
     n_obs = len(OBS_FIELDS)
     n = n_obs + (len(PRIVILEGED_FIELDS) if privileged else 0)
+    if contexts is not None:
+        base = obs_space(privileged)
+        c_lo, c_hi = contexts.scale_bounds()
+        return spaces.Box(np.concatenate([base.low, c_lo.astype(np.float32)]),
+                          np.concatenate([base.high, c_hi.astype(np.float32)]), dtype=np.float32)
     low = np.full(n, -OBS_BOUND, dtype=np.float32)
     high = np.full(n, OBS_BOUND, dtype=np.float32)
     low[OBS_LOAD : OBS_COS + 1] = -1.0
@@ -58,9 +65,13 @@ def obs_space(privileged: bool) -> spaces.Box:
     return spaces.Box(low, high, dtype=np.float32)
 
 
-def _obs_map(cfg: EnvConfig) -> tuple:
-    """(measurement columns, scales, offsets) of the observation: obs = meas[:, idx] * scale + offset."""
-    sc = cfg.scenario
+def _obs_map(cfg: EnvConfig, sc=None) -> tuple:
+    """(measurement columns, scales, offsets) of the observation: obs = meas[:, idx] * scale + offset.
+
+    ``sc``: the scenario of a context (default the config's); it sets the friction scaling
+    of the privileged extras (friction over its limit mu P_max).
+    """
+    sc = cfg.scenario if sc is None else sc
     mu = sc.damper.friction_coefficient
     lo, hi = cfg.frequency_band
     # the load range the config can produce maps to [-1, 1] (default: 2 P / max_load - 1)
@@ -108,6 +119,42 @@ def _copy(a: np.ndarray) -> np.ndarray:
     return a.copy()
 
 
+def _statics(model: DamperModel) -> np.ndarray:
+    """(tip0_L, tip0_R, dtip_L/dP, dtip_R/dP, rel0, drel/dP): the static tips and platform gap
+    under the base load and their change per newton of actuator load (``core.measure``)."""
+    s0 = state.initial_state(model, 0.0, 1)[0]
+    s1 = state.initial_state(model, 1000.0, 1)[0]
+    tl, tr = model.tip_dofs
+    wl, _, wr, _ = model.platform_dofs
+    return np.array([
+        s0[tl], s0[tr], (s1[tl] - s0[tl]) / 1000.0, (s1[tr] - s0[tr]) / 1000.0,
+        s0[wl] - s0[wr], ((s1[wl] - s1[wr]) - (s0[wl] - s0[wr])) / 1000.0,
+    ])
+
+
+class _RowPhysics:
+    """What a context changes in an env: its model (cached by value in ``build_model``), its
+    centrifugal load, statics and observation map."""
+
+    __slots__ = ("model", "f_c", "statics", "obs_map")
+    _cache: dict = {}
+
+    @classmethod
+    def of(cls, cfg: EnvConfig, ctx: dict) -> "_RowPhysics":
+        sc = matrix_scenario(cfg.scenario, ctx)
+        key = (sc, cfg.substep, cfg.privileged)
+        row = cls._cache.get(key)
+        if row is None:
+            if len(cls._cache) >= 64:
+                cls._cache.pop(next(iter(cls._cache)))
+            row = cls._cache[key] = cls()
+            row.model = build_model(sc, cfg.substep)
+            row.f_c = float(row.model.const_force[row.model.radial_dof])
+            row.statics = _statics(row.model)
+            row.obs_map = _obs_map(cfg, sc)
+        return row
+
+
 class DamperSim:
     """Batched simulation state and measurement logic shared by the envs (no RNG)."""
 
@@ -131,20 +178,58 @@ class DamperSim:
         self.exc = state.excitation_array(self.frequency, sc.excitation.amplitude, 0.0, sc.excitation.interblade_phase, n_env)
         self.last_action = np.zeros(n_env)
         # static tips / platforms under the base load and per newton of actuator load
-        s0 = state.initial_state(self.model, 0.0, 1)[0]
-        s1 = state.initial_state(self.model, 1000.0, 1)[0]
-        tl, tr = self.model.tip_dofs
-        wl, _, wr, _ = self.model.platform_dofs
-        self.statics = np.array([
-            s0[tl], s0[tr], (s1[tl] - s0[tl]) / 1000.0, (s1[tr] - s0[tr]) / 1000.0,
-            s0[wl] - s0[wr], ((s1[wl] - s1[wr]) - (s0[wl] - s0[wr])) / 1000.0,
-        ])
+        self.statics = _statics(self.model)
         # running mean of each absolute tip (the reward's reference), m; see TIP_MEAN_TIME
         self.tip_mean = np.zeros((n_env, 2))
         self.mean_rate = core.mean_rate_for(TIP_MEAN_TIME, self.model.substep)
         self.meas = np.zeros((n_env, len(MEAS)))
         self._obs_map = _obs_map(cfg)
         self.obs = np.zeros((n_env, self._obs_map[0].size), dtype=np.float32)
+        # contexts (``contexts``): each env's context, and with contexts on, its own model,
+        # centrifugal load and statics (``set_context``); None rows share the config's
+        self.context = [nominal_context(sc) for _ in range(n_env)]
+        self._rows = None if cfg.contexts is None else [None] * n_env
+        # weight of the vibration (and stress) terms, per env (``reward_normalization``); None: 1
+        self.reward_weight = None if cfg.reward_normalization is None else np.ones(n_env)
+        if self._rows is not None:
+            self.f_c = np.full(n_env, self.f_c)
+            self.statics = np.tile(self.statics, (n_env, 1))
+
+    # -- contexts -----------------------------------------------------------------
+    def set_context(self, i: int, ctx: dict) -> None:
+        """Give env ``i`` the full context ``ctx`` (validated); its next reset uses it."""
+        cfg = self.cfg
+        row = _RowPhysics.of(cfg, ctx)
+        self._rows[i] = row
+        self.context[i] = dict(ctx)
+        self.f_c[i] = row.f_c
+        self.statics[i] = row.statics
+        if cfg.reward_normalization == "excitation":
+            self.reward_weight[i] = (cfg.scenario.excitation.amplitude / ctx["excitation_amplitude"]) ** 2
+
+    def model_of(self, i: int) -> DamperModel:
+        """The model env ``i`` runs (its context's)."""
+        if self._rows is None or self._rows[i] is None:
+            return self.model
+        return self._rows[i].model
+
+    def _amplitude(self, i: int) -> float:
+        if self._rows is None:
+            return self.cfg.scenario.excitation.amplitude
+        return self.context[i]["excitation_amplitude"]
+
+    def _groups(self):
+        """(model, statics, obs_map, rows or None = all) of each set of envs sharing a model."""
+        if self._rows is None:
+            yield self.model, self.statics, self._obs_map, None
+            return
+        by = {}
+        for i, r in enumerate(self._rows):
+            by.setdefault(id(r.model) if r is not None else 0, []).append(i)
+        for idx in by.values():
+            r = self._rows[idx[0]]
+            model, obs_map = (self.model, self._obs_map) if r is None else (r.model, r.obs_map)
+            yield model, self.statics[idx[0]], obs_map, (None if len(idx) == self.n_env else np.array(idx))
 
     # -- actuation ---------------------------------------------------------------
     def command_from_action(self, action: np.ndarray) -> np.ndarray:
@@ -167,29 +252,35 @@ class DamperSim:
         """Inverse map: the constant action whose commanded total radial load is ``total`` N."""
         return action_for_load(np.asarray(total, float), self.max_load)
 
-    def passive_action(self) -> float:
-        """The constant action that holds the damper's own (centrifugal minus gravity) load."""
-        return float(self.action_for_total_load(self.f_c))
+    def passive_action(self, row: int = 0) -> float:
+        """The constant action that holds env ``row``'s own (centrifugal minus gravity) load."""
+        return float(self.action_for_total_load(self.passive_load(row)))
+
+    def passive_load(self, row: int = 0) -> float:
+        """The damper's own radial load (centrifugal minus gravity) in env ``row``, N."""
+        return float(self.f_c if self._rows is None else self.f_c[row])
 
     # -- reset / step -------------------------------------------------------------
     def reset_index(self, i: int, frequency: float, phase0: float, start: str):
         """Reset env ``i`` to rest (or settled under the passive load) at ``frequency`` Hz."""
         sc = self.cfg.scenario
+        model = self.model_of(i)
         self.frequency[i] = frequency
-        self.exc[i] = state.excitation_array(frequency, sc.excitation.amplitude, phase0, sc.excitation.interblade_phase, 1)[0]
-        self.states[i] = state.initial_state(self.model, 0.0, 1)[0]
+        self.exc[i] = state.excitation_array(frequency, self._amplitude(i), phase0, sc.excitation.interblade_phase, 1)[0]
+        self.states[i] = state.initial_state(model, 0.0, 1)[0]
         self.command[i] = 0.0
         self.msq[i] = 0.0
-        self.tip_mean[i] = self.statics[:2]
-        passive_action = self.passive_action() if self.cfg.feedforward is None else 0.0
+        statics = self.statics if self._rows is None else self.statics[i]
+        self.tip_mean[i] = statics[:2]
+        passive_action = self.passive_action(i) if self.cfg.feedforward is None else 0.0
         self.last_action[i] = passive_action if self.semi_active else 0.0
         if start == "settled" and self.cfg.warmup > 0:
-            n = int(round(self.cfg.warmup / self.model.substep))
+            n = int(round(self.cfg.warmup / model.substep))
             row = self.states[i : i + 1]
-            core.advance(self.model, row, 0.0, self.exc[i : i + 1], n, tip_mean=self.tip_mean[i : i + 1],
+            core.advance(model, row, 0.0, self.exc[i : i + 1], n, tip_mean=self.tip_mean[i : i + 1],
                          mean_rate=self.mean_rate)
             self.states[i] = row[0]
-        lay = self.model.layout
+        lay = model.layout
         # the episode's clock, energy and counters start here
         t_warm = self.states[i, lay.time]
         self.exc[i, 2] += 2 * np.pi * frequency * t_warm
@@ -198,8 +289,20 @@ class DamperSim:
         self.states[i, lay.w_ext : lay.d_fric + 2] = 0.0
         self.states[i, lay.w_act] = 0.0
         self.states[i, lay.unsettled] = 0.0
-        self.states[i, lay.stored_ref] = state.stored_energy(self.model, self.states[i : i + 1])[0]
-        core.measure(self.model, self.states, self.statics, self.exc, self.meas, self._obs_map, self.obs)
+        self.states[i, lay.stored_ref] = state.stored_energy(model, self.states[i : i + 1])[0]
+        if self._rows is None:
+            core.measure(self.model, self.states, self.statics, self.exc, self.meas, self._obs_map, self.obs)
+        else:
+            self._measure_all()
+
+    def _measure_all(self) -> None:
+        for model, statics, obs_map, idx in self._groups():
+            if idx is None:
+                core.measure(model, self.states, statics, self.exc, self.meas, obs_map, self.obs)
+            else:
+                meas, obs = self.meas[idx], self.obs[idx]
+                core.measure(model, self.states[idx], statics, self.exc[idx], meas, obs_map, obs)
+                self.meas[idx], self.obs[idx] = meas, obs
 
     def step(self, actions: np.ndarray) -> np.ndarray:
         """Advance all envs one control period; return the tip measures (n, 4), m^2.
@@ -210,15 +313,31 @@ class DamperSim:
         """
         if self.semi_active:
             self.command = self.command_from_action(actions)
-        core.step_and_measure(self.model, self.states, self.command, self.exc, self.cfg.substeps, self.msq,
-                              self.tip_mean, self.mean_rate, self.statics, self.meas, self._obs_map, self.obs,
-                              self.dissipative)
+        if self._rows is None:
+            core.step_and_measure(self.model, self.states, self.command, self.exc, self.cfg.substeps, self.msq,
+                                  self.tip_mean, self.mean_rate, self.statics, self.meas, self._obs_map, self.obs,
+                                  self.dissipative)
+            return self.msq
+        for model, statics, obs_map, idx in self._groups():  # envs of one context model at a time
+            if idx is None:
+                core.step_and_measure(model, self.states, self.command, self.exc, self.cfg.substeps, self.msq,
+                                      self.tip_mean, self.mean_rate, statics, self.meas, obs_map, self.obs,
+                                      self.dissipative)
+                continue
+            sub = [np.ascontiguousarray(a[idx]) for a in (self.states, self.command, self.exc, self.msq,
+                                                           self.tip_mean, self.meas, self.obs)]
+            st, cmd, exc, msq, tm, meas, obs = sub
+            core.step_and_measure(model, st, cmd, exc, self.cfg.substeps, msq, tm, self.mean_rate, statics, meas,
+                                  obs_map, obs, self.dissipative)
+            self.states[idx], self.msq[idx], self.tip_mean[idx], self.meas[idx], self.obs[idx] = st, msq, tm, meas, obs
         return self.msq
 
     def rewards(self, msq: np.ndarray, actions: np.ndarray):
         """(reward (n,), vibration term (n,), effort term (n,)); see ``SemiActiveDamperEnv``, Rewards."""
         vib = msq[:, 2] + msq[:, 3]  # A_L^2 + A_R^2, bit for bit msq[:, 2:].sum(axis=1)
         vib *= -0.5 / TIP_REF**2
+        if self.reward_weight is not None:
+            vib *= self.reward_weight
         if self.cfg.effort_weight == 0.0:
             return vib, vib, np.zeros(vib.shape[0])
         eff = -self.cfg.effort_weight * (actions - self.last_action) ** 2
@@ -240,7 +359,14 @@ class DamperSim:
             raise core.DivergenceError(
                 "observation is non-finite or beyond the physical range: the simulation diverged"
             )
+        if self.cfg.observe_context:
+            return np.concatenate([out, self.observed_context()], axis=1)
         return out.copy()
+
+    def observed_context(self) -> np.ndarray:
+        """Each env's context scaled as in the observation (``ContextSpec.scale``), (n, 4) float32."""
+        spec = self.cfg.contexts
+        return np.array([spec.scale(c) for c in self.context], dtype=np.float32)
 
     def infos(self, msq: np.ndarray | None = None, row: int | None = None, **reward_terms) -> dict:
         """The info of every env, batched on axis 0 (``split_infos`` gives one dict per env),
@@ -251,12 +377,14 @@ class DamperSim:
         """
         q = self.msq if msq is None else msq
         if row is None:
-            m, one, cmd, freq = self.meas, _copy, self.command, self.frequency
+            m, one, cmd, freq, fc = self.meas, _copy, self.command, self.frequency, self.f_c
             terms = {k: np.array(v, dtype=float) for k, v in reward_terms.items()}
+            ctx = {k: np.array([c[k] for c in self.context]) for k in CONTEXT_NAMES}
         else:  # a value per env is a float, a pair a (2,) array
             m, q, one = self.meas[row], q[row], float
-            cmd, freq = self.command[row], self.frequency[row]
+            cmd, freq, fc = self.command[row], self.frequency[row], self.passive_load(row)
             terms = {k: float(v[row]) for k, v in reward_terms.items()}
+            ctx = dict(self.context[row])
         mt = m.T  # mt[column]: (n,) per env, or the env's float
         return {
             "time": one(mt[MEAS.time]),
@@ -265,7 +393,7 @@ class DamperSim:
             "normal_force": m[..., MEAS.normal].copy(),
             "friction_force": m[..., MEAS.friction].copy(),
             "radial_load": one(mt[MEAS.radial_load]),
-            "actuator_command": one(cmd + self.f_c),
+            "actuator_command": one(cmd + fc),
             "excitation_frequency": one(freq),
             "actuator_work": one(mt[MEAS.energy_actuator]),
             "mean_square_tip": q[..., :2].copy(),
@@ -277,6 +405,7 @@ class DamperSim:
                 "stored": one(mt[MEAS.energy_stored]),
             },
             **terms,
+            "context": ctx,
         }
 
     def reset_infos(self, row: int | None = None) -> dict:

@@ -13,7 +13,7 @@ from gymnasium.vector.utils import batch_space
 
 from .. import MAX_EPISODE_STEPS
 from .actions import batch_actions
-from .config import RESET_OPTIONS, _reset_options, check_bool, make_config
+from .config import RESET_OPTIONS, _reset_options, check_bool, draw_context, make_config
 from .render import draw_frames
 from .semi_active import SemiActiveDamperEnv
 from .sim import DamperSim, obs_space, split_infos
@@ -76,7 +76,8 @@ class DamperVectorEnv(VectorEnv):
         self.render_mode = render_mode
         self.sim = DamperSim(self.cfg, self.num_envs)
         self.single_action_space = spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
-        self.single_observation_space = obs_space(self.cfg.privileged)
+        self.single_observation_space = obs_space(self.cfg.privileged,
+                                                  self.cfg.contexts if self.cfg.observe_context else None)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.frequency_band = self.cfg.frequency_band
@@ -95,6 +96,9 @@ class DamperVectorEnv(VectorEnv):
         rng = self._rngs[i]
         freq, start = _reset_options(self.cfg, options, rng)
         phase0 = float(rng.uniform(0.0, 2 * np.pi))
+        ctx = draw_context(self.cfg, options, rng)
+        if ctx is not None:
+            self.sim.set_context(i, ctx)
         self.sim.reset_index(i, freq, phase0, start)
         self._elapsed[i] = 0
 

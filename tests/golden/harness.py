@@ -37,7 +37,15 @@ ENV_CYCLE = "damper_env/SemiActiveDamperCycle-v0"
 REWARD_KEYS = ("reward", "info.reward_vibration", "info.reward_effort", "info.reward_stress")
 
 
+#: info keys added after the recording (issue 18: ``info["context"]``, the nominal context with
+#: contexts=None); they are new outputs, not changed ones, so the replay leaves them out
+ADDED_INFO_KEYS = ("info.context",)
+
+
 def _flatten(prefix: str, value, out: dict) -> None:
+    if prefix.split(".", 1)[0].startswith("info") and "." in prefix and \
+            f"info.{prefix.split('.', 1)[1]}" in ADDED_INFO_KEYS:
+        return
     if isinstance(value, dict):
         for k in sorted(value):
             _flatten(f"{prefix}.{k}", value[k], out)
