@@ -13,7 +13,6 @@ import numpy as np
 
 from ..physics.model import pair_frequencies
 from ..physics.params import GRAVITY, ScenarioParams, check_real
-from .contexts import ContextSpec, check_context, make_contexts
 from ..physics.scenario import (
     FREQ_BOUND,
     MAX_STATIC_DEFLECTION,  # noqa: F401  (re-exported: semi_active and tests import it from here)
@@ -21,6 +20,7 @@ from ..physics.scenario import (
     frequency_range,
     max_excitation_amplitude,
 )
+from .contexts import ContextSpec, check_context, make_contexts
 
 __all__ = [
     "EnvConfig",

@@ -18,6 +18,7 @@ from ..physics.stress import (  # root_stress*, STRESS_REF: moved to physics.str
 )
 from .actions import action_array, action_for_load
 from .config import TIP_REF, EnvConfig, _reset_options, draw_context, make_config
+from .contexts import CONTEXT_NAMES
 from .cycle import (  # cycle_weights: moved to cycle; re-exported for existing imports
     COL_STRESS,
     COL_TIME,
@@ -32,7 +33,6 @@ from .cycle import (  # cycle_weights: moved to cycle; re-exported for existing 
     sample_rows,
 )
 from .render import RenderMixin
-from .contexts import CONTEXT_NAMES
 from .sim import OBS_FREQUENCY, OBS_LOAD, DamperSim, obs_space
 
 __all__ = [

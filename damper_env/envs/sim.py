@@ -11,7 +11,6 @@ from ..physics import core, state
 from ..physics.fields import MEAS
 from ..physics.model import DamperModel, build_model
 from .actions import action_for_load, load_for_action
-from .contexts import CONTEXT_NAMES, matrix_scenario, nominal_context
 from .config import (
     FREQ_BOUND,
     OBS_BOUND,
@@ -22,6 +21,7 @@ from .config import (
     EnvConfig,
     load_range,
 )
+from .contexts import CONTEXT_NAMES, matrix_scenario, nominal_context
 
 __all__ = ["DamperSim", "obs_space", "split_infos", "OBS_FIELDS", "PRIVILEGED_FIELDS"]
 
@@ -140,7 +140,7 @@ class _RowPhysics:
     _cache: dict = {}
 
     @classmethod
-    def of(cls, cfg: EnvConfig, ctx: dict) -> "_RowPhysics":
+    def of(cls, cfg: EnvConfig, ctx: dict) -> _RowPhysics:
         sc = matrix_scenario(cfg.scenario, ctx)
         key = (sc, cfg.substep, cfg.privileged)
         row = cls._cache.get(key)
