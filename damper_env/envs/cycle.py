@@ -80,19 +80,20 @@ class CycleClock:
         return (2.0 * math.pi * j - self.phase) / omega, (2.0 * math.pi * (j + 1) - self.phase) / omega
 
 
-def play_schedule(sim: DamperSim, a: np.ndarray, n: int, root_cols: list[int]):
+def play_schedule(sim: DamperSim, a: np.ndarray, n: int, root_cols: list[int], gain: float = 1.0):
     """Play the action's load schedule through env 0 of ``sim`` for ``n`` 1 ms steps.
 
-    Each step commands P(theta) = P0 + sum_k (c_k cos k theta + s_k sin k theta), clipped to
-    [0, max_load], at the phase of the step's start. Returns the measurement rows (n,
+    Each step commands P(theta) = g (P0 + sum_k (c_k cos k theta + s_k sin k theta)), clipped to
+    [0, max_load], at the phase of the step's start, with g = ``gain`` (1: the action's loads
+    as they are; ``level_normalized``: the response level). Returns the measurement rows (n,
     len(MEAS)), the root columns ``root_cols`` of the state (n, 4), obs 4 (n,) and the
     commanded total loads (n,), each at the end of each step.
     """
     max_load = sim.max_load
     h = (a.size - 1) // 2
-    p0 = load_for_action(a[0], max_load)
-    cs = 0.5 * max_load * a[1::2]
-    ss = 0.5 * max_load * a[2::2]
+    p0 = load_for_action(a[0], max_load) * gain
+    cs = 0.5 * max_load * a[1::2] * gain
+    ss = 0.5 * max_load * a[2::2] * gain
     meas = np.empty((n, len(MEAS)))
     roots = np.empty((n, len(root_cols)))
     obs_load = np.empty(n)

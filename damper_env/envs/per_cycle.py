@@ -17,7 +17,7 @@ from ..physics.stress import (  # root_stress*, STRESS_REF: moved to physics.str
     root_stress_coefficients,
 )
 from .actions import action_array, action_for_load
-from .config import TIP_REF, EnvConfig, _reset_options, draw_context, make_config
+from .config import TIP_REF, EnvConfig, _reset_options, check_bool, draw_context, make_config
 from .contexts import CONTEXT_NAMES
 from .cycle import (  # cycle_weights: moved to cycle; re-exported for existing imports
     COL_STRESS,
@@ -51,6 +51,10 @@ CONTROL_PERIOD = 1.0e-3
 HARMONICS_ALLOWED = (1, 2, 3)
 #: lowest accepted excitation frequency, Hz: a decision spans at most 1000 control periods (1 s)
 MIN_FREQUENCY = 1.0
+#: ``level_normalized``: the response level is clipped to [LEVEL_FLOOR, LEVEL_CEILING] m (1 um:
+#: far below any excited response; 20 m: the divergence guard's bound on a tip), and the tip
+#: features in its units are within +-LEVEL_TIP_BOUND (provably +-2)
+LEVEL_FLOOR, LEVEL_CEILING, LEVEL_TIP_BOUND = 1.0e-6, 20.0, 4.0
 
 
 def _allowed_values(name: str, value, allowed) -> int:
@@ -118,6 +122,19 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     | 10 | cycle mean of the achieved total radial load (obs 4 of the 1 ms env) | 2 P / P_max - 1 | [-1, 1] |
     | 11 to 11 + 2H (11-15) | previous action (the reset's: the passive load's ``a0``, zero harmonics) | as the action | [-1, 1] |
     | 12 + 2H (16) | excitation frequency (obs 7 of the 1 ms env) | band mapped to [-1, 1] | as obs 7 |
+    | next, with ``level_normalized`` | log(level / TIP_REF), the level below | - | [log 5e-4, log 1e4] |
+    | last 4, with ``observe_context`` | the context (``info["context"]``), each mapped from its range to [-1, 1] | - | its physical limits, mapped alike |
+
+    With ``level_normalized=True`` the features 0-9 are divided by the response level g =
+    L / TIP_REF, L = sqrt(2 max(ms_L, ms_R)) the larger tip's amplitude over the cycle (so
+    the tip features are within +-2, by Cauchy-Schwarz; bound +-4), and the next decision's
+    loads (its P0 and every harmonic) are multiplied by g before clipping to [0, max_load]
+    (the reset's cycle plays the passive load as it is, g = 1). By the degree-1 homogeneity of
+    zero-gap contacts on a linear structure, scaling the excitation and every load by lam
+    scales the response by lam, so a policy on these units sees the same episode at every
+    excitation level (tested to 1e-5, ``tests/envs/test_contexts.py``): it need not find the
+    level to scale its loads. A constant action is then a homogeneous feedback law (load in
+    proportion to the last cycle's amplitude), not a constant load.
 
     The bounds hold provably: the weights are non-negative and sum to T, so
     ``|a_h| <= 2 max |x - m| <= 4 max |x|``, and a cycle in which a scaled tip or platform
@@ -185,8 +202,11 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     through the strictly dissipative actuator, at the 1 ms env's 0.125 ms substep, or
     ``"passive"``), ``n_elements``, ``start``,
     ``warmup`` (s), ``resonance_fraction``, ``physics`` (dict of overrides), and its own
-    ``harmonics`` (1, 2 or 3; default 2), ``effort_weight`` (>= 0, default 0) and
-    ``stress_weight`` (>= 0, default 0),
+    ``harmonics`` (1, 2 or 3; default 2), ``effort_weight`` (>= 0, default 0),
+    ``stress_weight`` (>= 0, default 0), ``level_normalized`` (a bool, default False; see
+    Observation Space), the 1 ms env's ``contexts``, ``observe_context`` and
+    ``reward_normalization`` (with ``"excitation"`` the vibration and stress terms are
+    divided by (amplitude / nominal amplitude)^2),
     ``render_mode`` (``"rgb_array"``, ``"human"`` or None: one frame per decision, the
     state at its end). The control period is fixed at 1 ms. Bad values raise
     ``ValueError`` naming the argument, the value and what is allowed; unknown arguments
@@ -215,6 +235,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         harmonics: int = 2,
         effort_weight: float = 0.0,
         stress_weight: float = 0.0,
+        level_normalized: bool = False,
         render_mode: str | None = None,
     ):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -222,6 +243,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         self.harmonics = _allowed_values("harmonics", harmonics, HARMONICS_ALLOWED)
         self.effort_weight = check_real("effort_weight", effort_weight, 0.0, None, low_open=False)
         self.stress_weight = check_real("stress_weight", stress_weight, 0.0, None, low_open=False)
+        self.level_normalized = check_bool("level_normalized", level_normalized)
         self.cfg: EnvConfig = make_config(
             damper_mass=damper_mass, excitation_frequency=excitation_frequency,
             excitation_amplitude=excitation_amplitude, actuation=actuation, n_elements=n_elements,
@@ -238,7 +260,8 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         self.action_space = spaces.Box(-1.0, 1.0, shape=(n_act,), dtype=np.float32)
         base = obs_space(False)  # the 1 ms env's bounds of its load and frequency
         n_ctx = len(CONTEXT_NAMES) if self.cfg.observe_context else 0
-        n_obs = N_FEATURES + 1 + n_act + 1 + n_ctx
+        n_lvl = 1 if self.level_normalized else 0
+        n_obs = N_FEATURES + 1 + n_act + 1 + n_lvl + n_ctx
         low = np.full(n_obs, -FEATURE_BOUND, dtype=np.float32)
         high = np.full(n_obs, FEATURE_BOUND, dtype=np.float32)
         i_load = N_FEATURES
@@ -247,8 +270,13 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         high[i_load + 1 : i_load + 1 + n_act] = 1.0
         self._i_freq = i_freq = i_load + 1 + n_act
         low[i_freq], high[i_freq] = base.low[OBS_FREQUENCY], base.high[OBS_FREQUENCY]
+        if n_lvl:  # tips in units of the level (Cauchy-Schwarz: |a_h| <= 2 rms <= 2 level), the platform
+            # in units of the level's share of TIP_REF, and log(level / TIP_REF)
+            low[:8], high[:8] = -LEVEL_TIP_BOUND, LEVEL_TIP_BOUND
+            low[8:10], high[8:10] = -FEATURE_BOUND * TIP_REF / LEVEL_FLOOR, FEATURE_BOUND * TIP_REF / LEVEL_FLOOR
+            low[i_freq + 1], high[i_freq + 1] = math.log(LEVEL_FLOOR / TIP_REF), math.log(LEVEL_CEILING / TIP_REF)
         if n_ctx:
-            low[i_freq + 1 :], high[i_freq + 1 :] = self.cfg.contexts.scale_bounds()
+            low[i_freq + 1 + n_lvl :], high[i_freq + 1 + n_lvl :] = self.cfg.contexts.scale_bounds()
         self.observation_space = spaces.Box(low, high, dtype=np.float32)
         self._i_load = i_load
         self._coef = root_stress_coefficients(self.cfg.scenario)
@@ -306,6 +334,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         self._cycle = 0
         self._k = 0
         self._prev = self.passive_action()
+        self._gain = 1.0  # the reset's cycle plays the passive load as it is
         self._carry = sample_rows(sim.meas[:1], sim.states[:1, self._root_cols], self._coef)
         # one cycle under the passive load: the first observation's features
         self._run_cycle(self._prev)
@@ -334,7 +363,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         histories; return the tips' mean squares (m^2)."""
         sim = self.sim
         n = self._clock.steps(self._cycle, self._k)
-        meas, roots, obs_load, cmds = play_schedule(sim, a, n, self._root_cols)
+        meas, roots, obs_load, cmds = play_schedule(sim, a, n, self._root_cols, self._gain)
         rows = sample_rows(meas, roots, self._coef)
         self._k += n
         check_samples(rows)
@@ -349,9 +378,16 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         f[il] = np.clip(obs_load.mean(), lo[il], hi[il])
         i_f = self._i_freq
         f[i_f] = np.clip(sim.obs[0, OBS_FREQUENCY], lo[i_f], hi[i_f])
+        if self.level_normalized:
+            # the response level: the larger tip's amplitude, sqrt(2 ms) (its amplitude in steady
+            # harmonic motion), as a gain on TIP_REF; the next schedule's loads scale with it
+            level = min(max(math.sqrt(2.0 * max(ms[0], ms[1])), LEVEL_FLOOR), LEVEL_CEILING)
+            self._gain = level / TIP_REF
+            f[:N_FEATURES] /= self._gain
+            f[i_f + 1] = math.log(self._gain)
         if self.cfg.observe_context:
-            f[i_f + 1 :] = sim.observed_context()[0]
-        np.clip(f[:N_FEATURES], -FEATURE_BOUND, FEATURE_BOUND, out=f[:N_FEATURES])  # float32 rounding at the bound only
+            f[-len(CONTEXT_NAMES) :] = sim.observed_context()[0]
+        np.clip(f[:N_FEATURES], lo[:N_FEATURES], hi[:N_FEATURES], out=f[:N_FEATURES])  # float32 rounding at the bound only
         self._fill_prev()
         self._carry = allr[-2:].copy()
         self._cycle = j + 1

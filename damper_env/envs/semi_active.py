@@ -151,7 +151,9 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
     (total commanded, N), ``excitation_frequency`` (Hz), ``actuator_work`` (J since
     reset), ``mean_square_tip`` and ``tip_amplitude_sq`` (the reward's x^2 and A^2 over
     the step, m^2), ``energy`` {``input``, ``friction`` (L/R), ``material``,
-    ``stored``} (J since reset), ``reward_vibration``, ``reward_effort``.
+    ``stored``} (J since reset), ``reward_vibration``, ``reward_effort``, ``context`` (the
+    episode's context: every name of ``damper_env.envs.contexts.CONTEXT_NAMES`` as a float;
+    the nominal values with ``contexts=None``).
 
     ## Starting State
     ``start="settled"`` (default): the damper rests in its static seat and the pair is run
@@ -192,10 +194,25 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
     ``feedforward`` (None or a dict, see Action Space), ``physics`` (dict of overrides, e.g.
     ``{"damper": {"friction_coefficient": 0.5}}``, ``"band": (lo, hi)`` with 0 < lo < hi,
     ``"material_loss"`` in [0, 0.01] s; the damper mass is set by ``damper_mass`` only),
+    ``contexts`` (None, ``"envelope"`` or a dict ``{name: (low, high) or value}`` of
+    ``excitation_amplitude`` N/m, ``friction_coefficient``, ``contact_stiffness`` N/m (both
+    faces, normal and tangential) and ``rotor_speed`` rad/s (the centrifugal load only):
+    drawn at every reset, log-uniform for the amplitude and the stiffness, uniform else;
+    ``reset(options={"context": {...}})`` pins values for one episode, ``info["context"]``
+    reports the episode's full context; see ``damper_env.envs.contexts`` for the envelope
+    and the physical limits), ``observe_context`` (a bool: append the context, scaled, to the
+    observation), ``reward_normalization`` (None or ``"excitation"``: the vibration term
+    divided by (amplitude / nominal amplitude)^2, so that a response proportional to the
+    excitation scores alike at every level),
     ``render_mode`` (``"rgb_array"`` or ``"human"``). Bad values raise ``ValueError``
     naming the argument, the value and what is allowed (``TypeError`` for a non-bool
     ``privileged``); unknown arguments raise ``TypeError``. Numbers given as strings are
     refused.
+
+    With contexts, each new friction coefficient, contact stiffness or rotor speed builds
+    its own step matrices at reset (cached by value, 64 per process; about 50 ms at 6
+    elements, ``benchmarks/contexts_throughput.py``); the excitation amplitude is an input
+    and builds nothing. The vector env then steps its sub-envs one context at a time.
 
     Construction builds the model's step matrices once per (scenario, substep) and
     process (16 contact combinations x 4 step levels, 144 matrix exponentials of

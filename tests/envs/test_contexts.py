@@ -252,3 +252,32 @@ def test_passive_optimum_load_scales_with_the_excitation():
         opt[a] = r.refined_mass
     assert opt[120.0] == pytest.approx(2 * opt[60.0], rel=0.08)
     assert opt[240.0] == pytest.approx(2 * opt[120.0], rel=0.08)
+
+
+@pytest.mark.parametrize("lam", [0.25, 1.6])
+def test_level_normalized_policy_sees_the_same_episode_at_every_level(no_gravity, lam):
+    """With ``level_normalized=True`` the observation's vibration features are in units of the
+    response level and the action's loads scale with it, so by homogeneity the same actions
+    give the same observations (to rounding) at every excitation level: the excitation is
+    scaled by lam, and the centrifugal load too (rotor_speed * sqrt(lam)), as is the start."""
+    om = NOMINAL["rotor_speed"]
+    obs_runs, tip_runs = [], []
+    for s in (1.0, lam):
+        env = gym.make(damper_env.CYCLE_ENV_ID, excitation_frequency=23.6, level_normalized=True,
+                       contexts={"excitation_amplitude": 120.0 * s, "rotor_speed": om * math.sqrt(s)})
+        o, _ = env.reset(seed=0)
+        rng = np.random.default_rng(5)
+        obs, tips = [o], []
+        for _ in range(10):
+            act = np.concatenate([rng.uniform(-0.9, -0.6, 1), rng.uniform(-0.1, 0.1, 4)])  # loads below max_load
+            o, _, _, _, info = env.step(act.astype(np.float32))
+            obs.append(o)
+            tips.append(info["tip_history"])
+        obs_runs.append(np.array(obs))
+        tip_runs.append(np.concatenate(tips))
+    a, b = obs_runs
+    level = env.unwrapped._i_freq + 1
+    np.testing.assert_allclose(b[:, level], a[:, level] + math.log(lam), atol=1e-6)  # log level shifts
+    cols = [j for j in range(a.shape[1]) if j not in (level, env.unwrapped._i_load)]
+    np.testing.assert_allclose(b[1:, cols], a[1:, cols], atol=1e-5)
+    assert np.max(np.abs(tip_runs[1] / lam - tip_runs[0])) / np.max(np.abs(tip_runs[0])) < 1e-6
