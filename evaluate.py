@@ -4,6 +4,7 @@
                                             # (each run's final model and its best evaluated checkpoint)
     python evaluate.py --models logs/sac/*/model.zip --out results/
     python evaluate.py --quick              # small grid and short runs (smoke test)
+    python evaluate.py --contexts envelope  # every design at each context of a grid (issue 18)
 
 Metric: the steady-state tip amplitude (larger blade, half the peak-to-peak of the
 absolute tip displacement ``info["tip_displacement"]`` over the last second of a 3 s run
@@ -21,6 +22,14 @@ bootstrap CI, the per-seed values and the worst seed; ``untrained_sac`` is the S
 group's initial (untrained) policy for the same seeds and config.
 
 Models are pickles: load only files you trust.
+
+With ``--contexts envelope`` (the grid ``agents.evaluation.contexts.CONTEXT_GRID``) or
+``--contexts FILE.json`` (a JSON list of context dicts, each optionally with "split":
+"nominal", "interpolation" or "extrapolation"), every design is evaluated at each context
+instead: the per-context passive optimum (HBM screen of 0.025-0.8 kg, checked in time), the
+best fixed passive design for the envelope, the tuned laws, the scheduled oracle and the
+models with their run's ``contexts`` replaced by the context's values; it writes
+``summary.json``, ``contexts.csv``, ``contexts_frequency_response.csv`` and ``contexts.png``.
 
 Writes to ``--out`` (default ``results/``): ``summary.json``, ``summary.csv``,
 ``frequency_response.csv`` and PNG plots (frequency responses, band peaks, time
@@ -81,6 +90,10 @@ def build_parser() -> argparse.ArgumentParser:
                          "(default: %(default)s = in process, no Ray)")
     ap.add_argument("--ray-address", default=None, metavar="ADDR",
                     help="run the evaluations as Ray tasks on an existing cluster (e.g. HEAD:6379 or auto)")
+    ap.add_argument("--contexts", default=None, metavar="envelope|FILE.json",
+                    help="evaluate at each context of a grid instead of the nominal point: 'envelope' (the default "
+                         "grid) or a JSON list of context dicts {name: value, 'split': 'nominal'|'interpolation'|"
+                         "'extrapolation'}; writes summary.json, contexts.csv and contexts.png")
     return ap
 
 
@@ -163,12 +176,59 @@ def make_plots(out: Path, plan, ev, rows, physics: dict, others) -> None:
     plots.pareto_plot(out / "pareto.png", [(mode_label(physics), rows)] + others)
 
 
+def evaluate_contexts(args, t0: float) -> dict:
+    """The evaluation across contexts (``--contexts``): the same checks, then every design at
+    each context of the grid (``agents.evaluation.contexts``)."""
+    from agents.evaluation.context_report import (
+        collect_contexts,
+        context_plot,
+        context_rows,
+        context_summary,
+        context_table,
+        write_context_summary,
+    )
+    from agents.evaluation.contexts import load_contexts, plan_context_designs
+    from agents.evaluation.plan import run_designs
+
+    check_flags(args)
+    cli_kwargs = parse_env_kwargs(args)
+    if args.pareto_with:
+        raise EvalError("--pareto-with does not apply with --contexts")
+    paths = model_paths(args)
+    configs = [check_model_file(p) for p in paths]
+    import torch
+
+    torch.set_num_threads(1)
+    loaded = load_models(paths, configs)
+    physics = common_physics(cli_kwargs, [(path, cfg) for path, _, _, cfg, _ in loaded])
+    points = load_contexts(args.contexts, physics)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    plan = plan_context_designs(points, physics, eval_settings(args), [(path, algo, cfg) for path, _, algo, cfg, _
+                                                                        in loaded], untrained=not args.no_untrained)
+    print(f"{len(points)} contexts, fixed design {plan.fixed_mass:.4g} kg (HBM minimax); {len(plan.tasks)} "
+          f"time-domain runs")
+    results = run_designs(plan.tasks, args.workers, args.ray_address)
+    collected = collect_contexts(plan, results)
+    entries = [context_rows(plan, c, d) for c, d in enumerate(collected)]
+    summary = context_summary(plan, entries, physics, round(time.time() - t0, 1), args.contexts)
+    write_context_summary(out, summary, collected)
+    print(context_table(summary))
+    if not args.no_plots:
+        context_plot(out / "contexts.png", summary)
+    print(f"wrote {out}/summary.json, contexts.csv, contexts_frequency_response.csv"
+          + ("" if args.no_plots else " and contexts.png") + f" in {time.time() - t0:.0f} s")
+    return summary
+
+
 def evaluate(args) -> dict:
     """The pipeline: check everything the user gave, plan the designs, run them, report."""
     from agents.evaluation.plan import collect, plan_designs, run_designs
     from agents.evaluation.report import read_other_summary, summary_dict, table_rows, write_summary
 
     t0 = time.time()
+    if args.contexts is not None:
+        return evaluate_contexts(args, t0)
     check_flags(args)
     cli_kwargs = parse_env_kwargs(args)
     paths = model_paths(args)

@@ -209,10 +209,12 @@ def untrained_sac(cfg: dict, seed: int):
     return build_model("sac", venv, seed, hp)
 
 
-def evaluate_model(path: str, freqs, in_band, settings, name: str, untrained: bool = False):
+def evaluate_model(path: str, freqs, in_band, settings, name: str, untrained: bool = False, context=None):
     """Frequency response of the model at ``path`` (or, with ``untrained``, of its run's
     initial policy) in the env it was trained on, with its run's env arguments and its
-    ``vecnormalize.pkl`` if any. A module-level function, so that Ray workers can run it."""
+    ``vecnormalize.pkl`` if any. A module-level function, so that Ray workers can run it.
+    ``context``: a dict of single context values that replaces the run's ``contexts``
+    (the evaluation across contexts; None keeps the run's env arguments as they are)."""
     import torch
 
     from ..policies import sb3_policy
@@ -225,11 +227,15 @@ def evaluate_model(path: str, freqs, in_band, settings, name: str, untrained: bo
     if untrained:
         model = untrained_sac(cfg, cfg.get("seed"))
     env_kwargs = agent_kwargs(cfg.get("env_kwargs") or {})
+    if context is not None:
+        env_kwargs["contexts"] = dict(context)
     env_id = cfg.get("env_id") or ENV_ID
     env_class(env_id)  # a known env id, else EvalError
     fr = evaluate_policy(env_id, sb3_policy(model, norm), freqs, in_band, settings, env_kwargs, name=name)
     fr.params = {"model": (f"untrained initial policy of {path}" if untrained else str(path)), "algo": algo,
                  "seed": cfg.get("seed"), "env_id": env_id, "vecnormalize": norm is not None}
+    if context is not None:
+        fr.params["context"] = dict(context)
     return fr
 
 
