@@ -23,8 +23,15 @@ def build_model(algo: str, venv, seed: int, hp: dict, device: str = "cpu", tenso
     cls = algo_class(algo)
     kw = build_model_kwargs(algo, hp, n_actions=int(np.prod(venv.action_space.shape)))
     set_random_seed(seed)
+    policy = hp.get("policy", "MlpPolicy")
+    if policy == "AsymmetricMlpPolicy":  # agents.asymmetric: the actor does not see the context
+        if algo != "sac":
+            raise ConfigError(f"policy {policy!r} is SAC's; got algo {algo!r}")
+        from ..asymmetric import AsymmetricSACPolicy
+
+        policy = AsymmetricSACPolicy
     try:
-        return cls(hp.get("policy", "MlpPolicy"), venv, seed=seed, device=device, tensorboard_log=tensorboard_log,
+        return cls(policy, venv, seed=seed, device=device, tensorboard_log=tensorboard_log,
                    verbose=0, **kw)
     except (TypeError, ValueError, AssertionError, KeyError) as err:
         msg = " ".join(str(err).split())
