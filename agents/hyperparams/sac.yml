@@ -30,19 +30,30 @@ damper_env/SemiActiveDamper-v0:
 # mean and 1x/2x harmonics; 48 decisions per episode. gamma = 0.95 per cycle is a horizon of
 # about 20 cycles, the order of the 1 s settling time (the 1 ms env's 0.99 per ms is 2.3
 # cycles). stress_weight = 1 adds the root bending stress to the reward (tips and root
-# weighed alike). 10 seeds of this default (README, Results): band-peak tip IQM -27.6 %
-# [-28.7, -26.5] and root stress IQM -25.4 % against the passive optimum, worst seed -25.1 %;
-# 288 s alone on one core (after the module split; 350 s at cdd49e5).
-# The tip-only reward (stress_weight 0) gave -27.3 % [-29.2, -24.1] with root stress +7.0 %,
-# and at 20k decisions -22.6 % (the weak seeds improve most with the longer run).
-# gSDE was no better on one seed, so white noise: here it perturbs a whole cycle's load
-# schedule, not single 1 ms samples.
+# weighed alike).
+# Since issue 18 the default trains across the operating envelope: contexts = envelope draws
+# the excitation level (30-200 N/m), mu (0.25-0.6) and the contact stiffness (0.5e8-2e8 N/m)
+# at every reset; reward_normalization = excitation divides the tip and stress terms by
+# (level / 120 N/m)^2, so each level counts alike (the evaluation's metric is a ratio per
+# context). The actor (the controller) does not see the context: observe_context = true
+# appends it to the observation for the critic only, and AsymmetricMlpPolicy's actor drops
+# those last 4 entries (agents/asymmetric.py, tested). Single-seed pilots that chose this
+# (benchmarks/results_envelope_pilots.json): the same without the asymmetric critic did not
+# beat the passive optimum at any context, at 40k or 70k decisions; with it, 60k decisions.
+# The nominal-only run (the default before issue 18, 40k decisions, 10 seeds: band-peak tip
+# IQM -27.6 % at the nominal point) is the variant
+#   python train.py --algo sac --total-timesteps 40000 --hyperparams policy="'MlpPolicy'" \
+#     policy_kwargs="'dict(net_arch=[64, 64])'" --env-kwargs contexts=None observe_context=false \
+#     reward_normalization=None
 damper_env/SemiActiveDamperCycle-v0:
   env_kwargs:
     resonance_fraction: 0.5
     stress_weight: 1.0
-  n_timesteps: 40000
-  policy: 'MlpPolicy'
+    contexts: envelope
+    reward_normalization: excitation
+    observe_context: true
+  n_timesteps: 60000
+  policy: 'AsymmetricMlpPolicy'
   n_envs: 1
   learning_rate: 1.0e-3
   buffer_size: 100000
@@ -54,4 +65,4 @@ damper_env/SemiActiveDamperCycle-v0:
   gradient_steps: 1
   ent_coef: 'auto'
   use_sde: False
-  policy_kwargs: "dict(net_arch=[64, 64])"
+  policy_kwargs: "dict(actor_hidden_dims=4, net_arch=[64, 64])"
