@@ -1,6 +1,6 @@
 """Single-seed pilots of training across the envelope: a quick screen, not the protocol.
 
-    python benchmarks/envelope_pilots.py --models RUN_DIR_OR_ZIP ... [--out benchmarks/results_envelope_pilots.json]
+    python benchmarks/envelope_pilots.py --models LABEL=RUN_DIR_OR_ZIP ... [--out benchmarks/results_envelope_pilots.json]
 
 Each model runs, as ``evaluate.py --contexts`` does (its run's env_kwargs, ``contexts``
 replaced by the context's single values), at 7 contexts (the nominal point and six of
@@ -48,7 +48,8 @@ def passive_optimum(ctx: dict, settings) -> tuple[float, float]:
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--models", nargs="+", required=True, help="model .zip files or run folders")
+    ap.add_argument("--models", nargs="+", required=True, metavar="LABEL=PATH",
+                    help="label=model .zip file or run folder, one per pilot")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_envelope_pilots.json"))
     args = ap.parse_args(argv)
     import torch
@@ -59,16 +60,20 @@ def main(argv=None):
 
     settings = EvalSettings()
     t0 = time.time()
-    paths = [resolve_model_path(Path(p)) for p in args.models]
+    for item in args.models:
+        if "=" not in item:
+            raise SystemExit(f"error: --models entry {item!r} must look like LABEL=PATH")
+    labels = [m.split("=", 1)[0] for m in args.models]
+    paths = [resolve_model_path(Path(m.split("=", 1)[1])) for m in args.models]
     out = {"command": "python benchmarks/envelope_pilots.py --models " + " ".join(args.models),
            "frequencies_hz": FREQS.tolist(), "contexts": []}
     for a, mu, k in CONTEXTS:
         ctx = {"excitation_amplitude": float(a), "friction_coefficient": mu, "contact_stiffness": k}
         m, peak = passive_optimum(ctx, settings)
         rows = []
-        for path in paths:
-            fr = evaluate_model(str(path), FREQS, np.ones(FREQS.size, bool), settings, path.parent.name, context=ctx)
-            rows.append({"model": str(path), "band_peak_m": fr.band_peak,
+        for label, path in zip(labels, paths):
+            fr = evaluate_model(str(path), FREQS, np.ones(FREQS.size, bool), settings, label, context=ctx)
+            rows.append({"label": label, "model": str(path), "band_peak_m": fr.band_peak,
                          "vs_passive_optimum_pct": 100.0 * (fr.band_peak / peak - 1.0)})
         out["contexts"].append({"context": ctx, "passive_optimum_kg": m, "passive_optimum_band_peak_m": peak,
                                 "rows": rows})
