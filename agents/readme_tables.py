@@ -84,6 +84,10 @@ CONVERGENCE = "benchmarks/results_dissipative_convergence.json"
 PHYSICS = "benchmarks/results_physics.json"
 ENV = "benchmarks/results_env.json"
 HBM = "benchmarks/results_hbm.json"
+ENVELOPE = "docs/results/envelope/summary.json"
+ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
+THROUGHPUT = "benchmarks/results_contexts_throughput.json"
+PILOTS = "benchmarks/results_envelope_pilots.json"
 
 
 def rows_by_name(rel: str) -> dict:
@@ -149,7 +153,8 @@ def agents() -> str:
     tip = load(VARIANTS)["variants"]["tip_only"]["summary"]["model.zip"]
     rows = []
     spec = [
-        ("sac", "SAC, per-cycle env: the default run (40k decisions, reward on tips and root stress)", True),
+        ("sac", "SAC, per-cycle env: the nominal-only run (the default before issue 18; 40k decisions, reward on "
+                "tips and root stress)", True),
         ("tip_only", "SAC, per-cycle env, tip-only reward (`stress_weight=0`), 40k", False),
         ("untrained_sac", "its untrained networks (`untrained_sac`)", False),
         ("sac_1ms", "SAC, 1 ms env (400k steps)", False),
@@ -303,7 +308,96 @@ def hbm() -> str:
                   "largest in-band error", "largest out-of-band error"], rows)
 
 
+def _ctx_label(c: dict) -> str:
+    x = c["context"]
+    return (f"{num(x['excitation_amplitude'], 0)} N/m, μ {num(x['friction_coefficient'], 2)}, "
+            f"k {num(x['contact_stiffness'] / 1e8, 1)}e8")
+
+
+def _ctx_group(entry: dict, group: str) -> str:
+    g = entry["groups"].get(group)
+    if g is None:
+        return "—"
+    v = g["vs_passive_optimum_pct"]
+    return f"{pct(v['iqm'])} [{num(v['ci95'][0], 1, True)}, {num(v['ci95'][1], 1, True)}], worst {pct(v['worst'])}"
+
+
+def _row_pct(entry: dict, name: str) -> str:
+    r = next((r for r in entry["rows"] if r["name"] == name), None)
+    return "—" if r is None else pct(r["vs_passive_optimum_pct"])
+
+
+def envelope() -> str:
+    """The evaluation across contexts: every context of the grid, vs its own passive optimum."""
+    new, old = load(ENVELOPE), load(ENVELOPE_NOMINAL_RUN)
+    old_by = {e["label"]: e for e in old["contexts"]}
+    rows = []
+    for e in new["contexts"]:
+        o = old_by.get(e["label"], {"groups": {}})
+        rows.append([_ctx_label(e), e["split"],
+                     f"{num(e['passive_optimum_kg'], 3)} kg, {mm(e['passive_optimum_band_peak_m'])} mm",
+                     _row_pct(e, "fixed_design"), _row_pct(e, "scheduled_oracle"),
+                     _row_pct(e, "synchronous_modulation"), bold(_ctx_group(e, "sac")),
+                     _ctx_group(e, "untrained_sac"), _ctx_group(o, "sac")])
+    fixed = num(new["envelope"]["fixed_design_kg"], 3)
+    return table(["context (excitation, μ, contact stiffness)", "split", "passive optimum there",
+                  f"fixed design ({fixed} kg)", "scheduled passive oracle", "synchronous law (nominal tuning)",
+                  "SAC, envelope run (the default): IQM [95 % CI], worst seed", "its untrained networks",
+                  "SAC, nominal-only run"], rows)
+
+
+def envelope_means() -> str:
+    """Means over the contexts of each split of the per-context IQMs (and the fixed design)."""
+    new, old = load(ENVELOPE), load(ENVELOPE_NOMINAL_RUN)
+    rows = []
+    for split in ("interpolation", "extrapolation"):
+        for label, summ, group in (("SAC, envelope run (the default)", new, "sac"),
+                                   ("its untrained networks", new, "untrained_sac"),
+                                   ("SAC, nominal-only run", old, "sac")):
+            es = [e for e in summ["contexts"] if e["split"] == split and group in e["groups"]]
+            if not es:
+                continue
+            opt = [e["groups"][group]["vs_passive_optimum_pct"]["iqm"] for e in es]
+            fix = [e["groups"][group]["vs_fixed_design_pct"]["iqm"] for e in es]
+            worst = max(e["groups"][group]["vs_passive_optimum_pct"]["worst"] for e in es)
+            beat = sum(e["groups"][group]["vs_passive_optimum_pct"]["worst"] < 0 for e in es)
+            rows.append([split, label, str(len(es)), pct(sum(opt) / len(opt)), pct(max(opt)),
+                         pct(sum(fix) / len(fix)), pct(worst), f"{beat} of {len(es)}"])
+    return table(["contexts", "design", "n", "mean of the IQMs vs each context's passive optimum",
+                  "largest IQM (worst context)", "mean of the IQMs vs the fixed design", "worst seed at any context",
+                  "contexts where every seed beats that passive optimum"], rows)
+
+
+def envelope_pilots() -> str:
+    """The single-seed pilots: each one's band peak vs the passive optimum, per context."""
+    p = load(PILOTS)
+    ctxs = p["contexts"]
+    head = ["pilot (seed 0 unless marked; 1 seed, 8 frequencies)"] + [
+        f"{num(c['context']['excitation_amplitude'], 0)}, {num(c['context']['friction_coefficient'], 2)}, "
+        f"{num(c['context']['contact_stiffness'] / 1e8, 1)}e8" for c in ctxs]
+    rows = []
+    for j, r in enumerate(ctxs[0]["rows"]):
+        rows.append([r["label"]] + [pct(c["rows"][j]["vs_passive_optimum_pct"]) for c in ctxs])
+    return table(head, rows)
+
+
+def contexts_throughput() -> str:
+    t = load(THROUGHPUT)
+    rows = []
+    for key, what in (("sac", "SAC training (1500 decisions after 500 random ones)"),
+                      ("env", "the env alone, random actions, resets included")):
+        r = t[key]
+        rows.append([what, f"{r['median_decisions_per_s']['nominal']:.0f}",
+                     f"{r['median_decisions_per_s']['envelope']:.0f}", num(r["median_ratio"], 2)])
+    return table(["measure (per-cycle env, default env arguments)", "nominal, decisions/s",
+                  "`contexts=\"envelope\"`, decisions/s", "ratio (median of pairs)"], rows)
+
+
 TABLES = {
+    "envelope": envelope,
+    "envelope-means": envelope_means,
+    "contexts-throughput": contexts_throughput,
+    "envelope-pilots": envelope_pilots,
     "baselines": baselines,
     "agents": agents,
     "other-grid": other_grid,
@@ -317,6 +411,10 @@ TABLES = {
 }
 
 SOURCES = {
+    "envelope": [ENVELOPE, ENVELOPE_NOMINAL_RUN],
+    "envelope-means": [ENVELOPE, ENVELOPE_NOMINAL_RUN],
+    "contexts-throughput": [THROUGHPUT],
+    "envelope-pilots": [PILOTS],
     "baselines": [SUMMARY],
     "agents": [SUMMARY, VARIANTS],
     "other-grid": [OTHER_GRID],
