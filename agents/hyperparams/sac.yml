@@ -38,8 +38,10 @@ damper_env/SemiActiveDamper-v0:
 # context). The actor (the controller) does not see the context: observe_context = true
 # appends it to the observation for the critic only, and AsymmetricMlpPolicy's actor drops
 # those last 4 entries (agents/asymmetric.py, tested). Single-seed pilots that chose this
-# (benchmarks/results_envelope_pilots.json): the same without the asymmetric critic did not
-# beat the passive optimum at any context, at 40k or 70k decisions; with it, 60k decisions.
+# (benchmarks/results_envelope_pilots.json): the same without the asymmetric critic beat the
+# passive optimum at 0-2 of 7 contexts (never at the nominal point), at 40k or 70k decisions;
+# with it, at 60k decisions, at 5 of 7 (one seed). Over 10 seeds it falls short of issue 18's
+# acceptance (README, Across the operating envelope).
 # The nominal-only run (the default before issue 18, 40k decisions, 10 seeds: band-peak tip
 # IQM -27.6 % at the nominal point) is the variant
 #   python train.py --algo sac --total-timesteps 40000 --hyperparams policy="'MlpPolicy'" \

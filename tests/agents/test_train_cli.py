@@ -183,7 +183,8 @@ def test_untrained_model_builder_matches_the_start_of_a_run(tmp_path):
 
     run = train.main(["--seed", "5", "--log-dir", str(tmp_path), *TINY, "learning_starts=1000"])
     hp = training.load_hyperparams("sac", {"learning_starts": 1000, "batch_size": 32})
-    venv, _ = training.make_envs(1, 5, {}, "native")
+    # the run's env arguments: the YAML's (observe_context sets the observation's size) and TINY's
+    venv, _ = training.make_envs(1, 5, {**hp["env_kwargs"], "warmup": 0.05}, "native")
     fresh = training.build_model("sac", venv, 5, hp).policy.state_dict()
     saved = SAC.load(run / "model.zip", device="cpu").policy.state_dict()
     assert fresh.keys() == saved.keys()
