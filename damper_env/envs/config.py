@@ -12,13 +12,14 @@ import math
 import numpy as np
 
 from ..physics.model import pair_frequencies
-from ..physics.params import GRAVITY, ScenarioParams, check_real
+from ..physics.params import ScenarioParams, check_real
 from ..physics.scenario import (
     FREQ_BOUND,
     MAX_STATIC_DEFLECTION,  # noqa: F401  (re-exported: semi_active and tests import it from here)
     apply_overrides,
     frequency_range,
     max_excitation_amplitude,
+    passive_load,
 )
 from .contexts import ContextSpec, check_context, make_contexts
 
@@ -145,9 +146,6 @@ def load_range(sc: ScenarioParams) -> tuple[float, float]:
     return min(0.0, passive), max(sc.actuator.max_load, passive)
 
 
-def passive_load(sc: ScenarioParams) -> float:
-    """The damper's own radial load at rest, m Omega^2 R - m g cos(gravity_angle), N."""
-    return sc.centrifugal_load - sc.damper.mass * GRAVITY * math.cos(sc.excitation.gravity_angle)
 
 
 def make_config(

@@ -26,7 +26,7 @@ import math
 import numpy as np
 
 from ..physics.params import ScenarioParams, check_real
-from ..physics.scenario import max_excitation_amplitude
+from ..physics.scenario import max_excitation_amplitude, passive_load
 
 __all__ = ["CONTEXT_NAMES", "CONTEXT_FEATURES", "ENVELOPE", "ContextFeature", "ContextSpec", "make_contexts",
            "nominal_context", "context_limits", "context_scenario", "matrix_scenario", "check_context"]
@@ -224,9 +224,7 @@ def make_contexts(contexts, sc: ScenarioParams) -> ContextSpec | None:
 
 def check_context(ctx: dict, sc: ScenarioParams) -> None:
     """Checks of a full context that need the scenario: the passive load stays positive."""
-    from ..physics.params import GRAVITY
-
-    p = sc.damper.mass * (ctx["rotor_speed"] ** 2 * sc.damper.radius - GRAVITY * math.cos(sc.excitation.gravity_angle))
+    p = passive_load(context_scenario(sc, ctx))
     if not p > 0.0:
         raise ValueError(f"context rotor_speed={ctx['rotor_speed']!r} rad/s gives a passive radial load {p:.4g} N; "
                          "it must be > 0 (the damper must be pressed against the platforms)")

@@ -188,6 +188,11 @@ class DamperSim:
         # contexts (``contexts``): each env's context, and with contexts on, its own model,
         # centrifugal load and statics (``set_context``); None rows share the config's
         self.context = [nominal_context(sc) for _ in range(n_env)]
+        # the same as arrays, (n, 4) in CONTEXT_NAMES order, set once per reset: the batched info
+        # and the observed context read these instead of rebuilding them every step
+        self._ctx_values = np.array([[c[k] for k in CONTEXT_NAMES] for c in self.context])
+        self._ctx_scaled = (np.array([cfg.contexts.scale(c) for c in self.context], dtype=np.float32)
+                            if cfg.observe_context else None)
         self._rows = None if cfg.contexts is None else [None] * n_env
         # weight of the vibration (and stress) terms, per env (``reward_normalization``); None: 1
         self.reward_weight = None if cfg.reward_normalization is None else np.ones(n_env)
@@ -202,6 +207,9 @@ class DamperSim:
         row = _RowPhysics.of(cfg, ctx)
         self._rows[i] = row
         self.context[i] = dict(ctx)
+        self._ctx_values[i] = [ctx[k] for k in CONTEXT_NAMES]
+        if self._ctx_scaled is not None:
+            self._ctx_scaled[i] = cfg.contexts.scale(ctx)
         self.f_c[i] = row.f_c
         self.statics[i] = row.statics
         if cfg.reward_normalization == "excitation":
@@ -365,8 +373,7 @@ class DamperSim:
 
     def observed_context(self) -> np.ndarray:
         """Each env's context scaled as in the observation (``ContextSpec.scale``), (n, 4) float32."""
-        spec = self.cfg.contexts
-        return np.array([spec.scale(c) for c in self.context], dtype=np.float32)
+        return self._ctx_scaled.copy()
 
     def infos(self, msq: np.ndarray | None = None, row: int | None = None, **reward_terms) -> dict:
         """The info of every env, batched on axis 0 (``split_infos`` gives one dict per env),
@@ -379,7 +386,7 @@ class DamperSim:
         if row is None:
             m, one, cmd, freq, fc = self.meas, _copy, self.command, self.frequency, self.f_c
             terms = {k: np.array(v, dtype=float) for k, v in reward_terms.items()}
-            ctx = {k: np.array([c[k] for c in self.context]) for k in CONTEXT_NAMES}
+            ctx = {k: self._ctx_values[:, j].copy() for j, k in enumerate(CONTEXT_NAMES)}
         else:  # a value per env is a float, a pair a (2,) array
             m, q, one = self.meas[row], q[row], float
             cmd, freq, fc = self.command[row], self.frequency[row], self.passive_load(row)

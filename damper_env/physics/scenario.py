@@ -7,11 +7,12 @@ Shared by the envs (``damper_env.envs.config.make_config``) and the harmonic-bal
 from __future__ import annotations
 
 import dataclasses
+import math
 
-from .params import ScenarioParams
+from .params import GRAVITY, ScenarioParams
 
 __all__ = ["PHYSICS_GROUPS", "OVERRIDE_KEYS", "MAX_STATIC_DEFLECTION", "FREQ_BOUND", "apply_overrides",
-           "max_excitation_amplitude", "frequency_range"]
+           "max_excitation_amplitude", "frequency_range", "passive_load"]
 
 #: parameter groups of ``ScenarioParams`` that ``physics={group: {name: value}}`` overrides
 PHYSICS_GROUPS = ("beam", "damper", "excitation", "actuator")
@@ -81,3 +82,8 @@ def frequency_range(band: tuple[float, float]) -> tuple[float, float]:
     lo, hi = band
     c, w = 0.5 * (lo + hi), 0.5 * (hi - lo)
     return max(0.0, c - FREQ_BOUND * w), c + FREQ_BOUND * w
+
+
+def passive_load(sc: ScenarioParams) -> float:
+    """The damper's own radial load at rest, m Omega^2 R - m g cos(gravity_angle), N."""
+    return sc.centrifugal_load - sc.damper.mass * GRAVITY * math.cos(sc.excitation.gravity_angle)

@@ -43,8 +43,8 @@ ADDED_INFO_KEYS = ("info.context",)
 
 
 def _flatten(prefix: str, value, out: dict) -> None:
-    if prefix.split(".", 1)[0].startswith("info") and "." in prefix and \
-            f"info.{prefix.split('.', 1)[1]}" in ADDED_INFO_KEYS:
+    head, _, rest = prefix.partition(".")  # "info" or "info0", "info1" ... (the SB3 adapter's)
+    if head.startswith("info") and f"info.{rest}" in ADDED_INFO_KEYS:
         return
     if isinstance(value, dict):
         for k in sorted(value):
