@@ -15,7 +15,7 @@ from .actions import action_for_load, load_for_action
 from .config import OBS_BOUND, PLATFORM_REF, TIP_REF
 from .sim import OBS_LOAD, DamperSim
 
-__all__ = ["cycle_weights", "CycleClock", "play_schedule", "sample_rows", "check_samples", "harmonic_features",
+__all__ = ["cycle_weights", "CycleClock", "play_schedule", "play_schedule_reference", "sample_rows", "check_samples", "harmonic_features",
            "FEATURE_BOUND", "N_FEATURES", "SAMPLE_FIELDS",
            "COL_TIME", "COL_TIPS", "COL_STRESS"]
 
@@ -82,6 +82,40 @@ class CycleClock:
 
 def play_schedule(sim: DamperSim, a: np.ndarray, n: int, root_cols: list[int], gain: float = 1.0):
     """Play the action's load schedule through env 0 of ``sim`` for ``n`` 1 ms steps.
+
+    Each step commands P(theta) = g (P0 + sum_k (c_k cos k theta + s_k sin k theta)), clipped to
+    [0, max_load], at the phase of the step's start, with g = ``gain`` (1: the action's loads
+    as they are; ``level_normalized``: the response level). Returns the measurement rows (n,
+    len(MEAS)), the root columns ``root_cols`` of the state (n, 4), obs 4 (n,) and the
+    commanded total loads (n,), each at the end of each step.
+
+    The whole cycle runs in one compiled call (``core.play_cycle``), which computes what
+    ``play_schedule_reference`` computes through ``DamperSim.step`` one step at a time.
+    """
+    max_load = sim.max_load
+    p0 = load_for_action(a[0], max_load) * gain
+    cs = 0.5 * max_load * a[1::2] * gain
+    ss = 0.5 * max_load * a[2::2] * gain
+    meas = np.empty((n, len(MEAS)))
+    roots = np.empty((n, len(root_cols)))
+    obs_load = np.empty(n)
+    cmds = np.empty(n)
+    model, statics, obs_map, _ = next(sim._groups())
+    f_c = sim.passive_load(0)
+    cmd = np.zeros(1) if sim.semi_active else sim.command
+    core.play_cycle(model, sim.states, cmd, sim.exc, sim.cfg.substeps, sim.msq, sim.tip_mean, sim.mean_rate, statics,
+                    sim.meas, obs_map, sim.obs, sim.dissipative, sim.semi_active, f_c, float(p0), cs, ss, max_load,
+                    OBS_LOAD, root_cols, meas, roots, obs_load, cmds)
+    if sim.semi_active:
+        sim.command = cmd
+    return meas, roots, obs_load, cmds
+
+
+def play_schedule_reference(sim: DamperSim, a: np.ndarray, n: int, root_cols: list[int], gain: float = 1.0):
+    """``play_schedule`` one 1 ms step at a time through ``DamperSim.step``: the slow reference
+    the compiled loop is tested against (``tests/envs/test_per_cycle.py``).
+
+    Plays the action's load schedule through env 0 of ``sim`` for ``n`` 1 ms steps.
 
     Each step commands P(theta) = g (P0 + sum_k (c_k cos k theta + s_k sin k theta)), clipped to
     [0, max_load], at the phase of the step's start, with g = ``gain`` (1: the action's loads

@@ -155,6 +155,31 @@ class _RowPhysics:
         return row
 
 
+#: settled starts already marched (``_settled_start``), at most ``_SETTLED_SIZE``, oldest dropped
+_SETTLED: dict = {}
+_SETTLED_SIZE = 4096
+
+
+def _settled_start(model: DamperModel, state0: np.ndarray, exc: np.ndarray, n: int, tip_mean: np.ndarray,
+                   mean_rate: float):
+    """(state, tip_mean) after the passive warm-up of ``n`` substeps from ``state0``: a pure
+    function of its inputs, so each one is marched once per process and then copied. The
+    evaluation starts every design at the same frequencies and phases from the same settled
+    states, and this saves it one warm-up per design and frequency; the states are bit for
+    bit those of a march (the key holds every input's bytes and the model itself)."""
+    key = (id(model), n, float(mean_rate), state0.tobytes(), exc.tobytes(), tip_mean.tobytes())
+    hit = _SETTLED.get(key)
+    if hit is not None and hit[0] is model:
+        return hit[1].copy(), hit[2].copy()
+    row = state0[None].copy()
+    tm = tip_mean[None].copy()
+    core.advance(model, row, 0.0, exc[None].copy(), n, tip_mean=tm, mean_rate=mean_rate)
+    if len(_SETTLED) >= _SETTLED_SIZE:
+        del _SETTLED[next(iter(_SETTLED))]
+    _SETTLED[key] = (model, row[0].copy(), tm[0].copy())
+    return row[0], tm[0]
+
+
 class DamperSim:
     """Batched simulation state and measurement logic shared by the envs (no RNG)."""
 
@@ -284,10 +309,8 @@ class DamperSim:
         self.last_action[i] = passive_action if self.semi_active else 0.0
         if start == "settled" and self.cfg.warmup > 0:
             n = int(round(self.cfg.warmup / model.substep))
-            row = self.states[i : i + 1]
-            core.advance(model, row, 0.0, self.exc[i : i + 1], n, tip_mean=self.tip_mean[i : i + 1],
-                         mean_rate=self.mean_rate)
-            self.states[i] = row[0]
+            self.states[i], self.tip_mean[i] = _settled_start(model, self.states[i], self.exc[i], n,
+                                                              self.tip_mean[i], self.mean_rate)
         lay = model.layout
         # the episode's clock, energy and counters start here
         t_warm = self.states[i, lay.time]

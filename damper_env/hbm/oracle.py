@@ -28,7 +28,7 @@ import numpy as np
 from ..physics.params import check_real
 from .solver import DEFAULT_HARMONICS, DEFAULT_SAMPLES, _check_schedule, _scenario, _solve_one, _statics
 
-__all__ = ["ScheduleOptimum", "optimal_periodic_schedule"]
+__all__ = ["ScheduleOptimum", "optimal_periodic_schedule", "default_starts"]
 
 #: the tuned synchronous law (agents/tuned_laws.json): N0 + A cos(theta + phi)
 _TUNED = (15791.367041742977, 7895.683520871488, 0.5235987755982988)
@@ -52,6 +52,18 @@ class ScheduleOptimum:
     @property
     def time_max_tip_amplitude(self) -> float | None:
         return None if self.time_tip_amplitude is None else float(np.max(self.time_tip_amplitude))
+
+
+def default_starts(fc: float) -> list:
+    """The default starts (P0, c1, s1, c2, s2), N, for a damper whose passive load is ``fc``:
+    the passive load, the tuned synchronous law, 1x modulations at four phases about 1.5
+    passive loads and a 2x one."""
+    n0, a, phi = _TUNED
+    starts = [[fc, 0, 0, 0, 0], [n0, a * math.cos(phi), -a * math.sin(phi), 0, 0]]
+    for ph in (0.0, 0.5 * math.pi, math.pi, 1.5 * math.pi):
+        starts.append([1.5 * fc, 0.5 * fc * math.cos(ph), -0.5 * fc * math.sin(ph), 0, 0])
+    starts.append([1.5 * fc, 0, 0, 0.5 * fc, 0])
+    return starts
 
 
 def _vector_to_schedule(x):
@@ -81,11 +93,7 @@ def optimal_periodic_schedule(frequency, *, damper_mass=0.2, excitation_amplitud
     lo = np.array([0.0, -P / 2, -P / 2, -P / 2, -P / 2])
     hi = np.array([P, P / 2, P / 2, P / 2, P / 2])
     if starts is None:
-        n0, a, phi = _TUNED
-        starts = [[fc, 0, 0, 0, 0], [n0, a * math.cos(phi), -a * math.sin(phi), 0, 0]]
-        for ph in (0.0, 0.5 * math.pi, math.pi, 1.5 * math.pi):
-            starts.append([1.5 * fc, 0.5 * fc * math.cos(ph), -0.5 * fc * math.sin(ph), 0, 0])
-        starts.append([1.5 * fc, 0, 0, 0.5 * fc, 0])
+        starts = default_starts(fc)
     starts = [np.asarray(s, float) for s in starts]
     for s in starts:
         if s.shape != (5,):
@@ -100,7 +108,7 @@ def optimal_periodic_schedule(frequency, *, damper_mass=0.2, excitation_amplitud
         nonlocal count
         count += 1
         sched = _check_schedule(_vector_to_schedule(np.clip(x, lo, hi)), P, H)
-        sol = _solve_one(sc, st, f, H, N, False, sched)
+        sol = _solve_one(sc, st, f, H, N, False, sched, passive=passive)
         if not sol.converged:
             return 10.0 * passive.max_tip_amplitude
         # the worst over the stuck family: a face's slider is history's (``aft``), and an
@@ -127,7 +135,7 @@ def optimal_periodic_schedule(frequency, *, damper_mass=0.2, excitation_amplitud
             best = (float(seen[0]), seen[1])
     x = best[1]
     sched = _vector_to_schedule(x)
-    sol = _solve_one(sc, st, f, H, N, False, _check_schedule(sched, P, H))
+    sol = _solve_one(sc, st, f, H, N, False, _check_schedule(sched, P, H), passive=passive)
     td_amp = w_act = None
     if verify:
         from .verify import time_response

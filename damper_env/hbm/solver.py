@@ -657,7 +657,7 @@ def _solve_anchored(sc, st, f, H, N, user_n, sched, X0=None, anchor=None, quick=
 _FAR = 1.0
 
 
-def _solve_one(sc, st, f, H, N, user_n, sched, X0=None):
+def _solve_one(sc, st, f, H, N, user_n, sched, X0=None, passive=None):
     """The periodic solution the env's history selects (see ``aft`` and the module docstring).
 
     A face that never slips in the steady state has an interval of admissible sliders
@@ -671,10 +671,13 @@ def _solve_one(sc, st, f, H, N, user_n, sched, X0=None):
       theta = 0): the passive orbit's slider at theta = 0 when admissible (nothing forces
       it to move), else the middle of the interval, where the decaying transient of the
       switch, which slips the face both ways, leaves it on average.
+
+    ``passive``: the passive solution at this frequency, if already solved (it gives the
+    schedule's anchor and is the same for every schedule at f).
     """
     anchor0 = None
     if sched is not None:
-        p = _solve_anchored(sc, st, f, H, N, user_n, None, None)
+        p = _solve_anchored(sc, st, f, H, N, user_n, None, None) if passive is None else passive
         anchor0 = p.contact["slider"][:, 0].copy()
     sol = _solve_anchored(sc, st, f, H, N, user_n, sched, X0, anchor0)
     fam = sol.contact["stuck_family"]

@@ -559,6 +559,72 @@ def step_and_measure(model: DamperModel, states, command, exc, n_sub: int, msq, 
         raise _divergence(model, "")
 
 
+@numba.njit(cache=True)
+def _play_cycle(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc,
+                msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay,
+                semi_active, f_cmd, p0, cs, ss, max_load, i_sin, i_cos, i_load, root_cols, limit,
+                out_meas, out_roots, out_obs_load, out_cmds):
+    """``n`` control periods of one env under the schedule P(theta) = p0 + sum_k cs[k] cos (k+1)
+    theta + ss[k] sin (k+1) theta (N), sampled at each period's start from the measured phase,
+    clipped to [0, max_load] and commanded as the env's action is (``envs.cycle.play_schedule``
+    computes the same, operation for operation, in Python). Returns the step index at which a
+    tip measure passed ``limit`` (divergence), or -1."""
+    nh = cs.shape[0]
+    for i in range(out_cmds.shape[0]):
+        s1 = out[0, i_sin]
+        c1 = out[0, i_cos]
+        load = p0 + cs[0] * c1 + ss[0] * s1
+        ck = c1
+        sk = s1
+        for k in range(1, nh):
+            ck, sk = ck * c1 - sk * s1, sk * c1 + ck * s1
+            load += cs[k] * ck + ss[k] * sk
+        load = min(max(load, 0.0), max_load)
+        out_cmds[i] = load
+        if semi_active:
+            a = 2.0 * load / max_load - 1.0
+            pcmd[0] = 0.5 * (a + 1.0) * max_load - f_cmd
+        else:
+            pcmd[0] = 0.0
+        worst = _advance_measure(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd,
+                                 exc, msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay)
+        if not worst < limit:
+            return i
+        for j in range(out.shape[1]):
+            out_meas[i, j] = out[0, j]
+        out_obs_load[i] = obs[0, i_load]
+        for j in range(root_cols.shape[0]):
+            out_roots[i, j] = states[0, root_cols[j]]
+    return -1
+
+
+def play_cycle(model: DamperModel, states, command, exc, n_sub: int, msq, tip_mean, mean_rate, statics, meas,
+               obs_map, obs, dissipative: bool, semi_active: bool, f_c: float, p0: float, cs, ss, max_load: float,
+               i_load: int, root_cols, out_meas, out_roots, out_obs_load, out_cmds) -> None:
+    """One env (row 0 of ``states``) through ``out_cmds.size`` control periods of a load schedule
+    in one compiled call (``_play_cycle``): ``step_and_measure`` once per period, with the
+    command that ``envs.sim.DamperSim.step`` would compute from the schedule's action. Fills
+    the per-period measurement rows, root columns, observed load and commanded load, and
+    leaves ``command`` (1,) at the last command; ``f_c`` is the load the command is counted
+    from (``DamperSim.f_c``). Raises ``DivergenceError``."""
+    sc = model.scenario
+    wl, _, wr, _ = model.platform_dofs
+    bad = _play_cycle(
+        model.phi, model.gap_matrix, model.work_rows, model.dissipation_forms,
+        model.contact_stiffness, model.contact_damping, sc.damper.friction_coefficient,
+        model.substep, model.n_dof, model.tip_dofs[0], model.tip_dofs[1], tip_mean, float(mean_rate), n_sub,
+        states, command, exc, msq, model.mass, model.stiffness, wl, wr,
+        float(model.const_force[model.radial_dof]), statics, meas, *obs_map, obs,
+        bool(dissipative), model.n_dof + model.radial_dof, _kernel_layout(model.layout),
+        bool(semi_active), float(f_c), float(p0), np.ascontiguousarray(cs, float), np.ascontiguousarray(ss, float),
+        float(max_load), int(MEAS.phase_sin), int(MEAS.phase_cos), int(i_load),
+        np.ascontiguousarray(root_cols, np.int64), float(sc.beam.length**2),
+        out_meas, out_roots, out_obs_load, out_cmds,
+    )
+    if bad >= 0:
+        raise _divergence(model, "")
+
+
 def _divergence(model: DamperModel, where: str) -> DivergenceError:
     return DivergenceError(
         f"simulation diverged{where}: a blade tip moved more than the blade length "

@@ -358,3 +358,56 @@ def test_stress_weight_zero_is_the_default_reward_and_bad_weight_raises():
     assert info["reward_stress"] == 0.0
     assert r == info["reward_vibration"] + info["reward_effort"]
     assert info["mean_square_root_stress"].shape == (2,) and np.all(info["mean_square_root_stress"] > 0)
+
+
+@pytest.mark.parametrize("kwargs", [{}, {"actuation": "passive"}, {"actuation": "dissipative"}, {"harmonics": 3},
+                                    {"contexts": "envelope"}, {"level_normalized": True}])
+def test_compiled_cycle_loop_equals_the_step_by_step_reference(kwargs, monkeypatch):
+    """The fast path (``play_schedule``: one compiled call per decision) against the slow
+    reference (``play_schedule_reference``: ``DamperSim.step`` once per 1 ms): every
+    observation, reward and info array equal, bit for bit, over random decisions."""
+    import damper_env.envs.per_cycle as per_cycle
+    from damper_env.envs import cycle
+
+    def rollout(play):
+        monkeypatch.setattr(per_cycle, "play_schedule", play)
+        env = SemiActiveDamperCycleEnv(**kwargs)
+        obs, info = env.reset(seed=11)
+        rng = np.random.default_rng(5)
+        out = [(obs, 0.0, info)]
+        for _ in range(8):
+            obs, r, _, _, info = env.step(rng.uniform(-1.0, 1.0, env.action_space.shape))
+            out.append((obs, r, info))
+        return out
+
+    fast, slow = rollout(cycle.play_schedule), rollout(cycle.play_schedule_reference)
+    for (o1, r1, i1), (o2, r2, i2) in zip(fast, slow):
+        np.testing.assert_array_equal(o1, o2)
+        assert r1 == r2
+        assert i1.keys() == i2.keys()
+        for k in i1:
+            a, b = i1[k], i2[k]
+            if isinstance(a, dict):
+                for kk in a:
+                    np.testing.assert_array_equal(a[kk], b[kk], err_msg=f"info[{k!r}][{kk!r}]")
+            else:
+                np.testing.assert_array_equal(a, b, err_msg=f"info[{k!r}]")
+
+
+def test_settled_start_cache_gives_the_marched_state():
+    """The settled start is marched once per process and then copied: an env reset after the
+    cache is cleared and one reset from the cache start from the same state, bit for bit."""
+    from damper_env.envs import sim as sim_mod
+
+    def start():
+        env = SemiActiveDamperCycleEnv()
+        env.reset(seed=2, options={"excitation_frequency": 23.45})
+        return env.sim.states.copy(), env.sim.tip_mean.copy()
+
+    sim_mod._SETTLED.clear()
+    marched = start()
+    assert len(sim_mod._SETTLED) == 1
+    cached = start()
+    np.testing.assert_array_equal(marched[0], cached[0])
+    np.testing.assert_array_equal(marched[1], cached[1])
+    assert len(sim_mod._SETTLED) == 1
