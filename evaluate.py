@@ -85,6 +85,10 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--no-scheduled-synchronous", action="store_true",
                     help="skip the scheduled_synchronous oracle (the synchronous law's tuning candidates, the best "
                          "chosen per frequency: the longest baseline)")
+    ap.add_argument("--no-screen", action="store_true",
+                    help="march every candidate of the per-frequency oracles (scheduled passive and scheduled "
+                         "synchronous) in time, instead of ranking them by harmonic balance and marching the best "
+                         "3 per frequency (the reference the screen is checked against; about 20 min on 1 core)")
     ap.add_argument("--workers", type=int, default=1,
                     help="evaluate designs in parallel as Ray tasks on an embedded local instance with this many CPUs "
                          "(default: %(default)s = in process, no Ray)")
@@ -223,7 +227,7 @@ def evaluate_contexts(args, t0: float) -> dict:
 
 def evaluate(args) -> dict:
     """The pipeline: check everything the user gave, plan the designs, run them, report."""
-    from agents.evaluation.plan import collect, plan_designs, run_designs
+    from agents.evaluation.plan import collect, plan_designs, run_designs, verification_tasks
     from agents.evaluation.report import read_other_summary, summary_dict, table_rows, write_summary
 
     t0 = time.time()
@@ -241,9 +245,13 @@ def evaluate(args) -> dict:
     physics = common_physics(cli_kwargs, [(path, cfg) for path, _, _, cfg, _ in loaded])
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    plan = plan_designs(physics, eval_settings(args), [(path, algo, cfg) for path, _, algo, cfg, _ in loaded],
-                        untrained=not args.no_untrained, scheduled_synchronous=not args.no_scheduled_synchronous)
-    ev = collect(plan, run_designs(plan.tasks, args.workers, args.ray_address))
+    settings = eval_settings(args)
+    plan = plan_designs(physics, settings, [(path, algo, cfg) for path, _, algo, cfg, _ in loaded],
+                        untrained=not args.no_untrained, scheduled_synchronous=not args.no_scheduled_synchronous,
+                        screen=not (args.no_screen or settings.quick), optimal_schedule=not settings.quick,
+                        workers=args.workers)
+    ev = collect(plan, run_designs(plan.tasks, args.workers, args.ray_address,
+                                   then=lambda res: verification_tasks(plan, res)))
     rows = table_rows(ev, physics)
     summary = summary_dict(plan.settings, plan.freqs, plan.in_band, physics, rows, round(time.time() - t0, 1))
     write_summary(out, summary, ev.responses())

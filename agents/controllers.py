@@ -135,7 +135,8 @@ class SynchronousModulation(Controller):
 
     def __call__(self, obs):
         cos_k, sin_k = self._harmonic(obs)
-        c, s = math.cos(self.phase), math.sin(self.phase)
+        ph = self.phase  # a number, or one per env (the per-frequency oracles' verification)
+        c, s = (math.cos(ph), math.sin(ph)) if np.ndim(ph) == 0 else (np.cos(ph), np.sin(ph))
         load = self.mean + self.amplitude * (cos_k * c - sin_k * s)
         return np.clip(load_to_action(load, self.max_load), -1.0, 1.0)
 

@@ -9,9 +9,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import yaml
 
-from damper_env import ENV_ID, ENV_IDS
+from damper_env import CYCLE_ENV_ID, ENV_ID, ENV_IDS
 
 from ..training.hyperparams import ALGOS, algo_class
 
@@ -251,7 +252,30 @@ def run_design(kind: str, **kw):
         return evaluate_controller(**kw)
     if kind == "model":
         return evaluate_model(**kw)
-    raise ValueError(f"kind={kind!r} must be 'passive', 'controller' or 'model'")
+    if kind == "screen":
+        from .screen import run_screen
+
+        return run_screen(kw.pop("screen"), **kw)
+    if kind == "schedule_table":
+        return evaluate_schedule_table(**kw)
+    raise ValueError(f"kind={kind!r} must be 'passive', 'controller', 'model', 'screen' or 'schedule_table'")
+
+
+def evaluate_schedule_table(table: dict, freqs, in_band, settings, env_kwargs=None,
+                            name: str = "optimal_periodic_schedule"):
+    """Frequency response of a table of load schedules ({frequency Hz: {"mean", "cos",
+    "sin"}}, N) played open loop in ``SemiActiveDamperCycle-v0``: at each frequency the
+    constant action whose schedule is that frequency's (``action_for_schedule``)."""
+    from damper_env.envs.per_cycle import SemiActiveDamperCycleEnv
+
+    from .rollouts import evaluate_cycle_policy
+
+    env = SemiActiveDamperCycleEnv(**(env_kwargs or {}))
+    scheds = [table[float(f)] for f in freqs]
+    actions = np.array([env.action_for_schedule(s["mean"], s["cos"], s["sin"]) for s in scheds])
+    fr = evaluate_cycle_policy(lambda obs: actions, freqs, in_band, settings, env_kwargs, name=name)
+    fr.params = {"oracle": True, "env_id": CYCLE_ENV_ID, "schedule_per_frequency_N": scheds}
+    return fr
 
 
 def common_physics(cli_kwargs: dict, runs) -> dict:

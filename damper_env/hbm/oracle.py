@@ -26,9 +26,17 @@ import time
 import numpy as np
 
 from ..physics.params import check_real
-from .solver import DEFAULT_HARMONICS, DEFAULT_SAMPLES, _check_schedule, _scenario, _solve_one, _statics
+from .solver import (
+    DEFAULT_HARMONICS,
+    DEFAULT_SAMPLES,
+    _check_schedule,
+    _scenario,
+    _solve_anchored,
+    _solve_one,
+    _statics,
+)
 
-__all__ = ["ScheduleOptimum", "optimal_periodic_schedule", "default_starts"]
+__all__ = ["ScheduleOptimum", "optimal_periodic_schedule", "default_starts", "schedule_evaluator"]
 
 #: the tuned synchronous law (agents/tuned_laws.json): N0 + A cos(theta + phi)
 _TUNED = (15791.367041742977, 7895.683520871488, 0.5235987755982988)
@@ -68,6 +76,35 @@ def default_starts(fc: float) -> list:
 
 def _vector_to_schedule(x):
     return {"mean": float(x[0]), "cos": [float(x[1]), float(x[3])], "sin": [float(x[2]), float(x[4])]}
+
+
+def schedule_evaluator(frequency, *, damper_mass=0.2, excitation_amplitude=None, physics=None, family=True):
+    """A function ``schedule -> PeriodicSolution`` at ``frequency`` Hz, for many schedules at one
+    frequency: each is solved as ``steady_state`` solves it (the same member of a stuck
+    family, no warm start), with the scenario, the statics and the passive solution (the
+    schedules' slider anchor) built once. ``schedule`` as ``steady_state``'s (not None).
+
+    ``family=False`` (a screen: 2-4x faster) solves only the member nearest the passive
+    orbit's sliders, without the family's ends: where a face sticks throughout and that
+    slider is not admissible, ``steady_state`` would take the middle of the interval instead,
+    and ``tip_amplitude_range`` is not filled."""
+    sc = _scenario(damper_mass, excitation_amplitude, physics, True)
+    f = check_real("frequency", frequency, 0.0, 1e3)
+    st = _statics(sc)
+    H, N = DEFAULT_HARMONICS, DEFAULT_SAMPLES
+    passive = _solve_one(sc, st, f, H, N, False, None)
+    P = sc.actuator.max_load
+
+    anchor = passive.contact["slider"][:, 0].copy()
+
+    def solve(schedule):
+        sched = _check_schedule(schedule, P, H)
+        if not family:
+            return _solve_anchored(sc, st, f, H, N, False, sched, None, anchor)
+        return _solve_one(sc, st, f, H, N, False, sched, passive=passive)
+
+    solve.passive = passive
+    return solve
 
 
 def optimal_periodic_schedule(frequency, *, damper_mass=0.2, excitation_amplitude=None, physics=None,

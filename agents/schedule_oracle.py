@@ -1,0 +1,154 @@
+"""The ``optimal_periodic_schedule`` oracle's table: the best (mean, 1x, 2x) load schedule at
+each frequency of the evaluation grid, found by HBM (``damper_env.hbm.oracle``).
+
+    python -m agents.schedule_oracle                 # the default physics, 2 processes
+    python -m agents.schedule_oracle --workers 1 --out /tmp/table.json
+
+The search is too slow for every ``evaluate.py`` (15-150 s of HBM solves per frequency),
+so it is run once per physics, as the classical laws are tuned once (``agents.tuning``),
+and ``evaluate.py`` plays the stored schedules in time: the row it reports is the time
+march, the HBM only proposes. The frequencies are solved in legs that walk away from the
+resonance (``LEGS``); each frequency starts Powell from the oracle's default starts and
+from the neighbouring frequency's optimum (a continuation of the optimum), except far from
+the resonance, where the response is small and the contacts open (slow solves), which
+keep the neighbour, the passive load and the tuned synchronous law only. The table is
+written after every frequency, so an interrupted run keeps what it found.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["TABLE_PATH", "hbm_arguments", "load_table", "table_path_for", "build_table", "main"]
+
+TABLE_PATH = Path(__file__).with_name("optimal_schedules.json")
+#: frequencies (Hz) within which every default start is used, beyond only three
+FULL_SEARCH = (22.0, 25.0)
+
+
+def hbm_arguments(env_kwargs: dict) -> dict:
+    """The ``damper_env.hbm`` arguments (damper_mass, excitation_amplitude, physics) of env kwargs."""
+    kw = env_kwargs or {}
+    unknown = set(kw) - {"damper_mass", "excitation_amplitude", "physics"}
+    if unknown:
+        raise ValueError(f"env_kwargs {sorted(unknown)} have no HBM counterpart; the schedule oracle takes "
+                         "damper_mass, excitation_amplitude and physics only")
+    return {"damper_mass": kw.get("damper_mass", 0.2), "excitation_amplitude": kw.get("excitation_amplitude"),
+            "physics": kw.get("physics")}
+
+
+def _vector(s: dict) -> list:
+    c, si = list(s["cos"]) + [0.0, 0.0], list(s["sin"]) + [0.0, 0.0]
+    return [float(s["mean"]), c[0], si[0], c[1], si[1]]
+
+
+def _leg(freqs, env_kwargs, out_path, lock_name):
+    """Solve ``freqs`` in order, each from its neighbour's optimum; returns the rows."""
+    from damper_env.hbm.oracle import _TUNED, default_starts, optimal_periodic_schedule
+    from damper_env.hbm.solver import _scenario, _statics
+
+    hk = hbm_arguments(env_kwargs)
+    fc = _statics(_scenario(hk["damper_mass"], hk["excitation_amplitude"], hk["physics"], True)).f_c
+    n0, a, phi = _TUNED
+    rows, prev = [], None
+    for f in freqs:
+        t0 = time.perf_counter()
+        full = FULL_SEARCH[0] <= f <= FULL_SEARCH[1]
+        starts = None if full else [[fc, 0, 0, 0, 0], [n0, a * math.cos(phi), -a * math.sin(phi), 0, 0]]
+        if prev is not None:
+            if starts is None:
+                starts = default_starts(fc)
+            starts = starts + [prev]
+        r = optimal_periodic_schedule(f, starts=starts, verify=False, **hk)
+        prev = _vector(r.schedule)
+        row = {"frequency_hz": float(f), "schedule_N": r.schedule,
+               "hbm_tip_amplitude_mm": [float(x) * 1e3 for x in r.hbm_tip_amplitude],
+               "hbm_objective_mm": r.hbm_objective * 1e3, "passive_hbm_mm": r.passive_hbm_tip_amplitude * 1e3,
+               "starts": len(r.starts), "winning_start": int(np.argmin([s[2] for s in r.starts])),
+               "evaluations": r.evaluations, "wall_time_s": round(time.perf_counter() - t0, 1)}
+        rows.append(row)
+        Path(f"{out_path}.{lock_name}.part").write_text(json.dumps(rows, indent=1))
+        print(f"{f:6.2f} Hz: {row['hbm_objective_mm']:.4f} mm (passive {row['passive_hbm_mm']:.4f}), "
+              f"{r.evaluations} solves, {row['wall_time_s']} s", flush=True)
+    return rows
+
+
+def _legs(freqs, workers: int):
+    """Legs of the frequencies that walk away from the resonance, about equal in cost."""
+    f = np.sort(np.asarray(freqs, float))
+    down = list(f[f <= 23.6][::-1])
+    up = list(f[f > 23.6])
+    if workers == 1:
+        return [down + up]
+    # the far upper frequencies (slow, open contacts) go after the lower leg
+    split = int(np.searchsorted(up, 26.9))
+    return [down + up[split:][::-1], up[:split]]
+
+
+def build_table(env_kwargs=None, frequencies=None, workers: int = 2, out=TABLE_PATH) -> dict:
+    """Search every frequency (default: the evaluation grid) and write the table to ``out``."""
+    from damper_env.hbm.design import evaluation_grid
+
+    env_kwargs = dict(env_kwargs or {})
+    hbm_arguments(env_kwargs)
+    freqs = evaluation_grid()[0] if frequencies is None else np.asarray(frequencies, float)
+    t0 = time.perf_counter()
+    legs = _legs(freqs, workers)
+    if workers == 1:
+        rows = _leg(legs[0], env_kwargs, out, "0")
+    else:
+        with ProcessPoolExecutor(len(legs)) as pool:
+            futs = [pool.submit(_leg, leg, env_kwargs, out, str(i)) for i, leg in enumerate(legs)]
+            rows = [r for fu in futs for r in fu.result()]
+    rows.sort(key=lambda r: r["frequency_hz"])
+    table = {"env_kwargs": env_kwargs,
+             "method": "damper_env.hbm.oracle.optimal_periodic_schedule (bounded Powell over HBM solves, worst "
+                       "over a stuck face's sliders), from its default starts and the neighbouring frequency's "
+                       f"optimum; outside {FULL_SEARCH[0]}-{FULL_SEARCH[1]} Hz from the neighbour, the passive load "
+                       "and the tuned synchronous law only",
+             "frequencies_hz": [r["frequency_hz"] for r in rows], "rows": rows,
+             "wall_time_s": round(time.perf_counter() - t0, 1)}
+    Path(out).write_text(json.dumps(table, indent=1))
+    for p in Path(out).parent.glob(Path(out).name + ".*.part"):
+        p.unlink()
+    return table
+
+
+def load_table(path=TABLE_PATH) -> dict:
+    """{frequency Hz: schedule dict} of a table file."""
+    data = json.loads(Path(path).read_text())
+    return {float(r["frequency_hz"]): r["schedule_N"] for r in data["rows"]}
+
+
+def table_path_for(env_kwargs) -> Path | None:
+    """The ``agents/optimal_schedules*.json`` built in the physics of ``env_kwargs``, or None."""
+    from .evaluation.models import physics_identity
+
+    want = physics_identity(env_kwargs or {})
+    for p in sorted(TABLE_PATH.parent.glob("optimal_schedules*.json")):
+        if physics_identity(json.loads(p.read_text()).get("env_kwargs") or {}) == want:
+            return p
+    return None
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m agents.schedule_oracle", description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default=str(TABLE_PATH), help="where to write the table (default: %(default)s)")
+    ap.add_argument("--workers", type=int, default=2, choices=(1, 2), help="processes (default: %(default)s)")
+    ap.add_argument("--frequencies", type=float, nargs="+", default=None, help="Hz (default: the evaluation grid)")
+    args = ap.parse_args(argv)
+    t = build_table({}, args.frequencies, args.workers, args.out)
+    print(f"wrote {args.out}: {len(t['rows'])} frequencies in {t['wall_time_s']} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
