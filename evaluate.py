@@ -14,6 +14,16 @@ out-of-band points never drawn in training). The band peak is the largest in-ban
 amplitude; ``vs_passive_optimum_pct`` is its change against the best of nine passive
 masses over 0.1-0.5 kg (negative is better).
 
+The two per-frequency oracles (the scheduled passive oracle's 23 constant loads, the
+scheduled synchronous oracle's 432 candidates of the synchronous law) are ranked by
+harmonic balance first (``agents.evaluation.screen``), and only the best 3 and 5 per
+frequency are marched in time: the rows are time marches, the HBM only chooses what to
+march (``--no-screen`` marches every candidate). The ``optimal_periodic_schedule`` row is
+an oracle: at each frequency the (mean, 1x, 2x) load schedule found by optimisation over
+HBM solutions (``agents/optimal_schedules.json``, built by ``python -m
+agents.schedule_oracle``), played open loop in ``SemiActiveDamperCycle-v0`` and marched in
+time like every other row.
+
 Every model is evaluated in the physics it was trained in (its run's env_kwargs), and the
 baselines are computed in that same physics; models trained in different physics are
 refused together (evaluate them in separate calls). A run's ``vecnormalize.pkl`` is

@@ -11,8 +11,9 @@ march, the HBM only proposes. The frequencies are solved in legs that walk away 
 resonance (``LEGS``); each frequency starts Powell from the oracle's default starts and
 from the neighbouring frequency's optimum (a continuation of the optimum), except far from
 the resonance, where the response is small and the contacts open (slow solves), which
-keep the neighbour, the passive load and the tuned synchronous law only. The table is
-written after every frequency, so an interrupted run keeps what it found.
+keep the neighbour, the passive load and the tuned synchronous law only. Each leg writes
+its rows after every frequency (``*.part`` files), so an interrupted run keeps what it
+found and ``--resume`` goes on from there.
 """
 
 from __future__ import annotations
@@ -50,15 +51,16 @@ def _vector(s: dict) -> list:
     return [float(s["mean"]), c[0], si[0], c[1], si[1]]
 
 
-def _leg(freqs, env_kwargs, out_path, lock_name):
-    """Solve ``freqs`` in order, each from its neighbour's optimum; returns the rows."""
+def _leg(freqs, env_kwargs, out_path, lock_name, prev=None):
+    """Solve ``freqs`` in order, each from its neighbour's optimum (the first from ``prev``, a
+    schedule vector, if given); returns the rows."""
     from damper_env.hbm.oracle import _TUNED, default_starts, optimal_periodic_schedule
     from damper_env.hbm.solver import _scenario, _statics
 
     hk = hbm_arguments(env_kwargs)
     fc = _statics(_scenario(hk["damper_mass"], hk["excitation_amplitude"], hk["physics"], True)).f_c
     n0, a, phi = _TUNED
-    rows, prev = [], None
+    rows = []
     for f in freqs:
         t0 = time.perf_counter()
         full = FULL_SEARCH[0] <= f <= FULL_SEARCH[1]
@@ -93,29 +95,56 @@ def _legs(freqs, workers: int):
     return [down + up[split:][::-1], up[:split]]
 
 
-def build_table(env_kwargs=None, frequencies=None, workers: int = 2, out=TABLE_PATH) -> dict:
-    """Search every frequency (default: the evaluation grid) and write the table to ``out``."""
+def _done_rows(out) -> list:
+    """The rows of an interrupted run's part files next to ``out``."""
+    rows = []
+    for p in sorted(Path(out).parent.glob(Path(out).name + ".*.part")):
+        rows += json.loads(p.read_text())
+    return rows
+
+
+def build_table(env_kwargs=None, frequencies=None, workers: int = 2, out=TABLE_PATH, resume: bool = False) -> dict:
+    """Search every frequency (default: the evaluation grid) and write the table to ``out``.
+    ``resume``: keep the frequencies an interrupted run wrote to its part files, and start
+    each new leg from the nearest one's optimum."""
     from damper_env.hbm.design import evaluation_grid
 
     env_kwargs = dict(env_kwargs or {})
     hbm_arguments(env_kwargs)
     freqs = evaluation_grid()[0] if frequencies is None else np.asarray(frequencies, float)
     t0 = time.perf_counter()
-    legs = _legs(freqs, workers)
-    if workers == 1:
-        rows = _leg(legs[0], env_kwargs, out, "0")
+    done = _done_rows(out) if resume else []
+    seen = {r["frequency_hz"] for r in done}
+    todo = [float(f) for f in freqs if float(f) not in seen]
+    if done:  # contiguous runs of what is left, each walking away from its nearest solved frequency
+        gap = lambda f: min(abs(f - r["frequency_hz"]) for r in done)  # noqa: E731
+        legs = [list(c) for c in np.array_split(np.sort(todo), workers) if c.size]
+        legs = [leg[::-1] if gap(leg[-1]) < gap(leg[0]) else leg for leg in legs]
+    else:
+        legs = [leg for leg in _legs(todo, workers) if leg]
+
+    def start(leg):
+        if not done:
+            return None
+        near = min(done, key=lambda r: abs(r["frequency_hz"] - leg[0]))
+        return _vector(near["schedule_N"])
+
+    tag = f"r{len(done)}" if resume else ""
+    if len(legs) <= 1:
+        rows = _leg(legs[0], env_kwargs, out, tag + "0", start(legs[0])) if legs else []
     else:
         with ProcessPoolExecutor(len(legs)) as pool:
-            futs = [pool.submit(_leg, leg, env_kwargs, out, str(i)) for i, leg in enumerate(legs)]
+            futs = [pool.submit(_leg, leg, env_kwargs, out, f"{tag}{i}", start(leg)) for i, leg in enumerate(legs)]
             rows = [r for fu in futs for r in fu.result()]
-    rows.sort(key=lambda r: r["frequency_hz"])
+    rows = sorted(done + rows, key=lambda r: r["frequency_hz"])
     table = {"env_kwargs": env_kwargs,
              "method": "damper_env.hbm.oracle.optimal_periodic_schedule (bounded Powell over HBM solves, worst "
                        "over a stuck face's sliders), from its default starts and the neighbouring frequency's "
                        f"optimum; outside {FULL_SEARCH[0]}-{FULL_SEARCH[1]} Hz from the neighbour, the passive load "
                        "and the tuned synchronous law only",
              "frequencies_hz": [r["frequency_hz"] for r in rows], "rows": rows,
-             "wall_time_s": round(time.perf_counter() - t0, 1)}
+             "wall_time_s": round(time.perf_counter() - t0 + sum(r["wall_time_s"] for r in done) / max(1, workers),
+                                  1)}
     Path(out).write_text(json.dumps(table, indent=1))
     for p in Path(out).parent.glob(Path(out).name + ".*.part"):
         p.unlink()
@@ -144,8 +173,10 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(TABLE_PATH), help="where to write the table (default: %(default)s)")
     ap.add_argument("--workers", type=int, default=2, choices=(1, 2), help="processes (default: %(default)s)")
     ap.add_argument("--frequencies", type=float, nargs="+", default=None, help="Hz (default: the evaluation grid)")
+    ap.add_argument("--resume", action="store_true",
+                    help="keep the frequencies an interrupted run saved (its .part files next to --out)")
     args = ap.parse_args(argv)
-    t = build_table({}, args.frequencies, args.workers, args.out)
+    t = build_table({}, args.frequencies, args.workers, args.out, args.resume)
     print(f"wrote {args.out}: {len(t['rows'])} frequencies in {t['wall_time_s']} s")
     return 0
 

@@ -94,3 +94,33 @@ def test_schedule_table_row_plays_each_frequency_its_own_schedule():
                                     in_band[i : i + 1], QUICK)
         assert row.tip_amplitude[i] == one.tip_amplitude[0]
     assert row.params["oracle"] is True
+
+
+def test_screened_oracle_takes_at_each_frequency_the_best_marched_candidate():
+    """``collect``'s combination of the verification runs: at each frequency the run with the
+    smallest tip amplitude, and the candidate that run played there (synthetic responses)."""
+    from agents.evaluation.plan import Plan, _combine_screened, screen_picks
+    from agents.evaluation.protocol import FrequencyResponse
+    from agents.evaluation.screen import MARCH
+
+    freqs = np.array([23.0, 23.5, 24.0])
+    sched = [{"mean": float(m), "amplitude": 1.0, "phase": 0.0} for m in range(10)]
+    plan = Plan(QUICK, freqs, np.ones(3, bool), (), np.zeros(0), {}, True, sched, screened=True,
+                screen_chunks={"synchronous": [[0, 1], [2]]})
+    results = {"screen:synchronous:0": ([[4, 5, 6, 7, 8], [1, 2, 3, 4, 5]], None, 0),
+               "screen:synchronous:1": ([[9, 8]], None, 0)}
+    picks = screen_picks(plan, results)["synchronous"]
+    assert picks.shape == (3, MARCH["synchronous"])
+    np.testing.assert_array_equal(picks[2], [9, 8, 9, 9, 9])  # fewer found: the best repeated
+    amps = np.array([[3.0, 2.0, 1.0], [1.0, 3.0, 2.0], [2.0, 1.0, 3.0], [4.0, 4.0, 4.0], [5.0, 5.0, 0.5]])
+
+    def fr(a):
+        z = np.zeros((3, 2))
+        return FrequencyResponse("r", freqs, np.ones(3, bool), a, z, a, z, z, np.zeros(3), np.zeros(3))
+
+    for r, a in enumerate(amps):
+        results[f"verify:synchronous:{r}"] = fr(a)
+    row = _combine_screened(plan, results, "synchronous", picks, "scheduled_synchronous")
+    np.testing.assert_array_equal(row.tip_amplitude, [1.0, 1.0, 0.5])
+    chosen = [p["mean"] for p in row.params["best_params_per_frequency"]]
+    assert chosen == [picks[0, 1], picks[1, 2], picks[2, 4]]
