@@ -237,7 +237,7 @@ def evaluate_contexts(args, t0: float) -> dict:
 
 def evaluate(args) -> dict:
     """The pipeline: check everything the user gave, plan the designs, run them, report."""
-    from agents.evaluation.plan import collect, plan_designs, run_designs, verification_tasks
+    from agents.evaluation.plan import collect, plan_designs, run_designs, split_stages, verification_tasks
     from agents.evaluation.report import read_other_summary, summary_dict, table_rows, write_summary
 
     t0 = time.time()
@@ -260,10 +260,13 @@ def evaluate(args) -> dict:
                         untrained=not args.no_untrained, scheduled_synchronous=not args.no_scheduled_synchronous,
                         screen=not (args.no_screen or settings.quick), optimal_schedule=not settings.quick,
                         workers=args.workers)
-    ev = collect(plan, run_designs(plan.tasks, args.workers, args.ray_address,
-                                   then=lambda res: verification_tasks(plan, res)))
+    timings = {}
+    first, later = split_stages(plan)
+    ev = collect(plan, run_designs(first, args.workers, args.ray_address,
+                                   then=lambda res: verification_tasks(plan, res) + later, timings=timings))
     rows = table_rows(ev, physics)
     summary = summary_dict(plan.settings, plan.freqs, plan.in_band, physics, rows, round(time.time() - t0, 1))
+    summary["task_wall_time_s"] = timings
     write_summary(out, summary, ev.responses())
     print(markdown_table(rows))
     if not args.no_plots:

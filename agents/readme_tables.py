@@ -84,6 +84,8 @@ CONVERGENCE = "benchmarks/results_dissipative_convergence.json"
 PHYSICS = "benchmarks/results_physics.json"
 ENV = "benchmarks/results_env.json"
 HBM = "benchmarks/results_hbm.json"
+SCREENED = "docs/results/screened/summary.json"
+SCREEN = "benchmarks/results_evaluate_screen.json"
 ENVELOPE = "docs/results/envelope/summary.json"
 ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
 THROUGHPUT = "benchmarks/results_contexts_throughput.json"
@@ -308,6 +310,46 @@ def hbm() -> str:
                   "largest in-band error", "largest out-of-band error"], rows)
 
 
+def oracle_gap() -> str:
+    c = rows_by_name(SCREENED)
+    spec = [("passive_optimum", "passive optimum ({mass:.2f} kg)"),
+            ("synchronous_modulation", "synchronous modulation, tuned"),
+            ("scheduled_synchronous", "scheduled synchronous (oracle: the law's best candidate per frequency)"),
+            ("optimal_periodic_schedule", "**optimal periodic schedule** (oracle: mean, 1×, 2× per frequency by HBM, "
+                                          "marched in time)"),
+            ("sac", "SAC, per-cycle env, the nominal-only run: IQM of 10 seeds"),
+            ("untrained_sac", "its untrained networks: IQM")]
+    opt = c["optimal_periodic_schedule"]["vs_passive_optimum_pct"]
+    rows = []
+    for name, label in spec:
+        r = c[name]
+        change = r.get("vs_passive_optimum_pct_iqm", r["vs_passive_optimum_pct"])
+        rows.append([label.format(mass=c["passive_optimum"].get("damper_mass_kg", 0.0)),
+                     mm(r["band_peak_tip_amplitude_m"]), pct(change), num(r["band_peak_root_stress_pa"] / 1e6, 1),
+                     num(r["actuator_power_at_peak_w"], 1), "–" if name == "passive_optimum" else
+                     num(change - opt, 1, True)])
+    return table(["design", "band-peak tip (mm; seed mean for groups)", "vs passive optimum",
+                  "root stress at the peak (MPa)", "actuator power at the peak (W)",
+                  "points above the optimal schedule"], rows)
+
+
+def evaluate_screen() -> str:
+    b = load(SCREEN)
+    big = b["largest_change_pct"]
+    rows = [["wall time of `evaluate.py` (2 workers)", f"{b['summary_wall_time_s']:.0f} s",
+             f"{b['reference_wall_time_s']:.0f} s"],
+            ["rows compared", str(b["rows_compared"]), ""],
+            ["largest change of a band peak", f"{num(big['band_peak_tip_amplitude_m']['pct'], 2)} % "
+             f"({big['band_peak_tip_amplitude_m']['row'] or '–'})", ""],
+            ["largest change of a band-peak root stress", f"{num(big['band_peak_root_stress_pa']['pct'], 2)} % "
+             f"({big['band_peak_root_stress_pa']['row'] or '–'})", ""],
+            ["largest change of an in-band RMS tip", f"{num(big['band_rms_tip_amplitude_m']['pct'], 2)} % "
+             f"({big['band_rms_tip_amplitude_m']['row'] or '–'})", ""],
+            ["frequencies where the scheduled synchronous oracle chose another candidate",
+             ", ".join(f"{f:g}" for f in b["scheduled_synchronous_other_candidate_hz"]) or "none", ""]]
+    return table(["", "HBM-screened (this evaluation)", "every candidate marched (docs/results)"], rows)
+
+
 def _ctx_label(c: dict) -> str:
     x = c["context"]
     return (f"{num(x['excitation_amplitude'], 0)} N/m, μ {num(x['friction_coefficient'], 2)}, "
@@ -408,6 +450,8 @@ TABLES = {
     "physics": physics,
     "env": env,
     "hbm": hbm,
+    "oracle-gap": oracle_gap,
+    "evaluate-screen": evaluate_screen,
 }
 
 SOURCES = {
@@ -425,6 +469,8 @@ SOURCES = {
     "physics": [PHYSICS],
     "env": [ENV],
     "hbm": [HBM],
+    "oracle-gap": [SCREENED],
+    "evaluate-screen": [SCREEN],
 }
 
 

@@ -9,6 +9,10 @@ and, for the scheduled synchronous oracle, the frequencies at which the screen c
 another candidate than the exhaustive march. Writes ``benchmarks/results_evaluate_screen.json``.
 
     python benchmarks/evaluate_screen.py          # about 3 min on 2 cores
+
+The reference also holds three 1 ms models (final, best checkpoint, untrained), which are
+not committed; ``--timing-models`` adds stand-ins of the same size (1 ms SAC runs of a
+few hundred steps), so that the wall time covers every row of the reference.
 """
 
 from __future__ import annotations
@@ -44,8 +48,9 @@ def chosen_candidates(summary: dict) -> list | None:
     return None if row is None else row.get("params", {}).get("best_params_per_frequency")
 
 
-def main(out_path=None, workers: int = 2) -> dict:
+def main(out_path=None, workers: int = 2, timing_models=()) -> dict:
     models = sorted(glob.glob(str(ROOT / "docs" / "results" / "models" / "sac_seed*")))
+    models += list(timing_models)
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [sys.executable, str(ROOT / "evaluate.py"), "--models", *models, "--workers", str(workers),
                "--no-plots", "--out", tmp]
@@ -55,12 +60,15 @@ def main(out_path=None, workers: int = 2) -> dict:
         new = json.loads((pathlib.Path(tmp) / "summary.json").read_text())
     ref = json.loads(REFERENCE.read_text())
     diffs = compare(new, ref)
+    if timing_models:  # stand-ins for the reference's 1 ms models: timed, not compared
+        diffs = {n: d for n, d in diffs.items() if "_1ms" not in n}
     freqs = new["settings"]["frequencies_hz"]
     a, b = chosen_candidates(new), chosen_candidates(ref)
     other = [f for f, x, y in zip(freqs, a or [], b or []) if x != y]
     worst = {k: max(((abs(d[k]), n) for n, d in diffs.items() if k in d), default=(0.0, None)) for k in KEYS}
-    out = {"command": " ".join(["python evaluate.py --models docs/results/models/sac_seed*", "--workers",
-                                str(workers), "--no-plots"]),
+    out = {"command": " ".join(["python evaluate.py --models docs/results/models/sac_seed*", *timing_models,
+                                "--workers", str(workers), "--no-plots"]),
+           "timing_models": list(timing_models),
            "wall_time_s": round(wall, 1), "summary_wall_time_s": new["wall_time_s"],
            "reference": str(REFERENCE.relative_to(ROOT)), "reference_wall_time_s": ref.get("wall_time_s"),
            "rows_compared": len(diffs), "largest_change_pct": {k: {"pct": v, "row": n} for k, (v, n) in worst.items()},
@@ -79,5 +87,8 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=(__doc__ or "").strip().splitlines()[0])
     ap.add_argument("--out", default=None, help="default: benchmarks/results_evaluate_screen.json")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--timing-models", nargs="*", default=[], metavar="ZIP",
+                    help="more models, evaluated for the wall time only (their rows are not compared): e.g. "
+                         "stand-ins for the reference's 1 ms models, which are not committed")
     args = ap.parse_args()
-    main(args.out, args.workers)
+    main(args.out, args.workers, args.timing_models)

@@ -244,6 +244,17 @@ def _schedule_table(physics: dict, freqs, report) -> dict | None:
     return {float(f): table[float(f)] for f in freqs}
 
 
+def split_stages(plan: Plan) -> tuple[list, list]:
+    """(first, later): the tasks to run before the screened candidates' time runs, which need
+    the screens' results, and those that can wait and run beside them. The first stage is
+    the screens and the passive designs, about as long as the longest screen on 2 workers,
+    so that the stages' barrier costs little."""
+    if not plan.screened:
+        return plan.tasks, []
+    early = lambda label: label.startswith(("screen:", "passive:"))  # noqa: E731
+    return [t for t in plan.tasks if early(t[0])], [t for t in plan.tasks if not early(t[0])]
+
+
 def verification_tasks(plan: Plan, results: dict) -> list:
     """The time-domain runs of the screened candidates: for each rank r < MARCH[kind], one design
     whose env at each frequency plays that frequency's r-th candidate."""
@@ -282,15 +293,26 @@ def screen_picks(plan: Plan, results: dict) -> dict:
     return out
 
 
-def run_designs(tasks, workers: int = 1, ray_address: str | None = None, then=None) -> dict:
+def run_designs(tasks, workers: int = 1, ray_address: str | None = None, then=None, timings=None) -> dict:
     """Run the design tasks; {label: FrequencyResponse (or a screen's result)}. In process
     with ``workers=1`` and no address, else as Ray tasks; ``then(results) -> tasks`` adds a
     second stage that needs the first's results (the screened candidates' time runs), in the
-    same Ray instance. Any failure raises :class:`EvalError` with every failed label."""
+    same Ray instance. ``timings``: a dict that gets each task's wall time, s. Any failure
+    raises :class:`EvalError` with every failed label."""
+    timings = {} if timings is None else timings
     if workers == 1 and ray_address is None:
+        import time
+
         from tqdm import tqdm
 
-        run = lambda ts: {label: run_design(**kw) for label, kw in tqdm(ts, desc="evaluating", unit="design")}  # noqa: E731
+        def run(ts):
+            out = {}
+            for label, kw in tqdm(ts, desc="evaluating", unit="design"):
+                t0 = time.perf_counter()
+                out[label] = run_design(**kw)
+                timings[label] = round(time.perf_counter() - t0, 2)
+            return out
+
         results = run(tasks)
         if then is not None:
             results.update(run(then(results)))
@@ -304,6 +326,7 @@ def run_designs(tasks, workers: int = 1, ray_address: str | None = None, then=No
         if bad:
             raise EvalError("; ".join(f"{r.label} {r.status}: {(r.error or '').strip().splitlines()[-1:]}"
                                       for r in bad))
+        timings.update({r.label: round(r.wall_time_s, 2) for r in res})
         return {r.label: r.value for r in res}
 
     if ray_address is None:
