@@ -333,21 +333,26 @@ def oracle_gap() -> str:
                   "points above the optimal schedule"], rows)
 
 
+def _small_pct(x: float) -> str:
+    return f"{x:.1g} %" if 0 < abs(x) < 0.005 else f"{num(x, 2)} %"
+
+
 def evaluate_screen() -> str:
     b = load(SCREEN)
     big = b["largest_change_pct"]
     rows = [["wall time of `evaluate.py` (2 workers)", f"{b['summary_wall_time_s']:.0f} s",
              f"{b['reference_wall_time_s']:.0f} s"],
             ["rows compared", str(b["rows_compared"]), ""],
-            ["largest change of a band peak", f"{num(big['band_peak_tip_amplitude_m']['pct'], 2)} % "
+            ["largest change of a band peak", f"{_small_pct(big['band_peak_tip_amplitude_m']['pct'])} "
              f"({big['band_peak_tip_amplitude_m']['row'] or '–'})", ""],
-            ["largest change of a band-peak root stress", f"{num(big['band_peak_root_stress_pa']['pct'], 2)} % "
+            ["largest change of a band-peak root stress", f"{_small_pct(big['band_peak_root_stress_pa']['pct'])} "
              f"({big['band_peak_root_stress_pa']['row'] or '–'})", ""],
-            ["largest change of an in-band RMS tip", f"{num(big['band_rms_tip_amplitude_m']['pct'], 2)} % "
+            ["largest change of an in-band RMS tip", f"{_small_pct(big['band_rms_tip_amplitude_m']['pct'])} "
              f"({big['band_rms_tip_amplitude_m']['row'] or '–'})", ""],
             ["frequencies where the scheduled synchronous oracle chose another candidate",
              ", ".join(f"{f:g}" for f in b["scheduled_synchronous_other_candidate_hz"]) or "none", ""]]
-    return table(["", "HBM-screened (this evaluation)", "every candidate marched (docs/results)"], rows)
+    return table(["", "HBM-screened (this machine)", "every candidate marched (docs/results, an earlier machine)"],
+                 rows)
 
 
 def _ctx_label(c: dict) -> str:
