@@ -340,8 +340,8 @@ def _small_pct(x: float) -> str:
 def evaluate_screen() -> str:
     b = load(SCREEN)
     big = b["largest_change_pct"]
-    rows = [["wall time of `evaluate.py` (2 workers)", f"{b['summary_wall_time_s']:.0f} s",
-             f"{b['reference_wall_time_s']:.0f} s"],
+    rows = [["wall time of `evaluate.py` (2 workers)", f"{b['summary_wall_time_s']:.1f} s",
+             f"{b['reference_wall_time_s']:.1f} s"],
             ["rows compared", str(b["rows_compared"]), ""],
             ["largest change of a band peak", f"{_small_pct(big['band_peak_tip_amplitude_m']['pct'])} "
              f"({big['band_peak_tip_amplitude_m']['row'] or '–'})", ""],
