@@ -193,9 +193,6 @@ def _coarse_starts(cands) -> list:
 
 def _plan_screens(plan: Plan, physics: dict, workers: int) -> None:
     """The HBM screen tasks of both per-frequency oracles (``screen``), frequencies in chunks."""
-    from .screen import run_screen
-
-    del run_screen  # imported by the task (run_design), checked here
     env_kwargs = {k: v for k, v in physics.items() if k != "actuation"}
     kinds = {"constant": ([{"load": float(L)} for L in plan.loads], [int(np.argmin(np.abs(plan.loads - _passive(
         physics))))], 1)}

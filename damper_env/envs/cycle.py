@@ -93,13 +93,7 @@ def play_schedule(sim: DamperSim, a: np.ndarray, n: int, root_cols: list[int], g
     ``play_schedule_reference`` computes through ``DamperSim.step`` one step at a time.
     """
     max_load = sim.max_load
-    p0 = load_for_action(a[0], max_load) * gain
-    cs = 0.5 * max_load * a[1::2] * gain
-    ss = 0.5 * max_load * a[2::2] * gain
-    meas = np.empty((n, len(MEAS)))
-    roots = np.empty((n, len(root_cols)))
-    obs_load = np.empty(n)
-    cmds = np.empty(n)
+    p0, cs, ss, meas, roots, obs_load, cmds = _schedule_buffers(a, n, root_cols, gain, max_load)
     model, statics, obs_map, _ = next(sim._groups())
     f_c = sim.passive_load(0)
     cmd = np.zeros(1) if sim.semi_active else sim.command
@@ -111,27 +105,22 @@ def play_schedule(sim: DamperSim, a: np.ndarray, n: int, root_cols: list[int], g
     return meas, roots, obs_load, cmds
 
 
-def play_schedule_reference(sim: DamperSim, a: np.ndarray, n: int, root_cols: list[int], gain: float = 1.0):
-    """``play_schedule`` one 1 ms step at a time through ``DamperSim.step``: the slow reference
-    the compiled loop is tested against (``tests/envs/test_per_cycle.py``).
-
-    Plays the action's load schedule through env 0 of ``sim`` for ``n`` 1 ms steps.
-
-    Each step commands P(theta) = g (P0 + sum_k (c_k cos k theta + s_k sin k theta)), clipped to
-    [0, max_load], at the phase of the step's start, with g = ``gain`` (1: the action's loads
-    as they are; ``level_normalized``: the response level). Returns the measurement rows (n,
-    len(MEAS)), the root columns ``root_cols`` of the state (n, 4), obs 4 (n,) and the
-    commanded total loads (n,), each at the end of each step.
-    """
-    max_load = sim.max_load
-    h = (a.size - 1) // 2
+def _schedule_buffers(a, n: int, root_cols, gain: float, max_load: float):
+    """The schedule's coefficients (P0, c_k, s_k in N, times ``gain``) and the output arrays of
+    ``n`` steps."""
     p0 = load_for_action(a[0], max_load) * gain
     cs = 0.5 * max_load * a[1::2] * gain
     ss = 0.5 * max_load * a[2::2] * gain
-    meas = np.empty((n, len(MEAS)))
-    roots = np.empty((n, len(root_cols)))
-    obs_load = np.empty(n)
-    cmds = np.empty(n)
+    return p0, cs, ss, np.empty((n, len(MEAS))), np.empty((n, len(root_cols))), np.empty(n), np.empty(n)
+
+
+def play_schedule_reference(sim: DamperSim, a: np.ndarray, n: int, root_cols: list[int], gain: float = 1.0):
+    """``play_schedule`` one 1 ms step at a time through ``DamperSim.step``: the slow reference
+    the compiled loop is tested against (``tests/envs/test_per_cycle.py``); same arguments
+    and returns."""
+    max_load = sim.max_load
+    h = (a.size - 1) // 2
+    p0, cs, ss, meas, roots, obs_load, cmds = _schedule_buffers(a, n, root_cols, gain, max_load)
     m = sim.meas[0]  # a view: the sim measures in place
     act = np.zeros(1)
     for i in range(n):

@@ -545,18 +545,22 @@ def step_and_measure(model: DamperModel, states, command, exc, n_sub: int, msq, 
     env's hot path). ``command`` (n_env,), ``exc`` (n_env, 4) and ``tip_mean`` (n_env, 2, see
     ``advance``) must be contiguous float64; the tip measures go into ``msq`` (n_env, 4);
     ``dissipative`` as in ``advance``. Raises ``DivergenceError``."""
-    sc = model.scenario
-    wl, _, wr, _ = model.platform_dofs
-    worst = _advance_measure(
-        model.phi, model.gap_matrix, model.work_rows, model.dissipation_forms,
-        model.contact_stiffness, model.contact_damping, sc.damper.friction_coefficient,
-        model.substep, model.n_dof, model.tip_dofs[0], model.tip_dofs[1], tip_mean, float(mean_rate), n_sub,
-        states, command, exc, msq, model.mass, model.stiffness, wl, wr,
-        float(model.const_force[model.radial_dof]), statics, meas, *obs_map, obs,
-        bool(dissipative), model.n_dof + model.radial_dof, _kernel_layout(model.layout),
-    )
-    if not worst < sc.beam.length**2:
+    worst = _advance_measure(*_step_args(model, states, command, exc, n_sub, msq, tip_mean, mean_rate, statics, meas,
+                                         obs_map, obs, dissipative))
+    if not worst < model.scenario.beam.length**2:
         raise _divergence(model, "")
+
+
+def _step_args(model: DamperModel, states, command, exc, n_sub, msq, tip_mean, mean_rate, statics, meas, obs_map,
+               obs, dissipative) -> tuple:
+    """The arguments of ``_advance_measure`` (and the head of ``_play_cycle``'s) for ``model``."""
+    wl, _, wr, _ = model.platform_dofs
+    return (model.phi, model.gap_matrix, model.work_rows, model.dissipation_forms,
+            model.contact_stiffness, model.contact_damping, model.scenario.damper.friction_coefficient,
+            model.substep, model.n_dof, model.tip_dofs[0], model.tip_dofs[1], tip_mean, float(mean_rate), n_sub,
+            states, command, exc, msq, model.mass, model.stiffness, wl, wr,
+            float(model.const_force[model.radial_dof]), statics, meas, *obs_map, obs,
+            bool(dissipative), model.n_dof + model.radial_dof, _kernel_layout(model.layout))
 
 
 @numba.njit(cache=True)
@@ -607,18 +611,12 @@ def play_cycle(model: DamperModel, states, command, exc, n_sub: int, msq, tip_me
     the per-period measurement rows, root columns, observed load and commanded load, and
     leaves ``command`` (1,) at the last command; ``f_c`` is the load the command is counted
     from (``DamperSim.f_c``). Raises ``DivergenceError``."""
-    sc = model.scenario
-    wl, _, wr, _ = model.platform_dofs
     bad = _play_cycle(
-        model.phi, model.gap_matrix, model.work_rows, model.dissipation_forms,
-        model.contact_stiffness, model.contact_damping, sc.damper.friction_coefficient,
-        model.substep, model.n_dof, model.tip_dofs[0], model.tip_dofs[1], tip_mean, float(mean_rate), n_sub,
-        states, command, exc, msq, model.mass, model.stiffness, wl, wr,
-        float(model.const_force[model.radial_dof]), statics, meas, *obs_map, obs,
-        bool(dissipative), model.n_dof + model.radial_dof, _kernel_layout(model.layout),
+        *_step_args(model, states, command, exc, n_sub, msq, tip_mean, mean_rate, statics, meas, obs_map, obs,
+                    dissipative),
         bool(semi_active), float(f_c), float(p0), np.ascontiguousarray(cs, float), np.ascontiguousarray(ss, float),
         float(max_load), int(MEAS.phase_sin), int(MEAS.phase_cos), int(i_load),
-        np.ascontiguousarray(root_cols, np.int64), float(sc.beam.length**2),
+        np.ascontiguousarray(root_cols, np.int64), float(model.scenario.beam.length**2),
         out_meas, out_roots, out_obs_load, out_cmds,
     )
     if bad >= 0:
