@@ -6,11 +6,13 @@ Run:  python benchmarks/bench_cycle.py   (writes benchmarks/results_cycle.json; 
 its default kwargs and wrappers, reset once (the 2 s settled warm-up is not timed), then
 stepped with a constant schedule (``passive_action()``: the passive load, zero harmonics)
 for 48 decisions (one episode; the time limit only flags ``truncated``) per repeat, 7
-repeats, alternating with the same env stepped through the step-by-step reference loop
-(``play_schedule_reference``, the path before the compiled one). Reported: the median over
-the repeats of the wall time per decision of each and their ratio, the 1 ms
-steps a decision runs at 23.5 Hz, and the load average before and after (the machine is
-shared, so quote the figure with its load).
+repeats, in turn with two others: the same env stepped through the step-by-step reference
+(``CycleBatch.play_reference``: ``DamperSim.step`` once per 1 ms and the features in numpy,
+the path before issue 20), and the physics a decision contains alone (``CycleBatch.physics``:
+the compiled schedule loop of one cycle, and nothing of the env around it). Reported: the
+median over the repeats of the wall time per decision of each, their ratios, the 1 ms steps
+a decision runs at 23.5 Hz, and the load average before and after (the machine is shared,
+so quote the figure with its load).
 """
 
 from __future__ import annotations
@@ -41,40 +43,48 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=REPEATS, help="repeats of 48 decisions (default: %(default)s)")
     args = ap.parse_args(argv)
     load0 = os.getloadavg()
-    import damper_env.envs.per_cycle as per_cycle
-    from damper_env.envs.cycle import play_schedule, play_schedule_reference
 
-    def timed(play):
-        per_cycle.play_schedule = play
-        try:
-            env = gym.make(ENV_ID, excitation_frequency=FREQUENCY_HZ)
-            env.reset(seed=0)
-            action = env.unwrapped.passive_action().astype(np.float32)
-            env.step(action)  # compile and warm caches outside the timing
-            n = 0
-            for _ in range(DECISIONS):
-                n += env.step(action)[4]["cycle_steps"]
-            return env, action, n / DECISIONS
-        finally:
-            per_cycle.play_schedule = play_schedule
+    def make(reference: bool):
+        env = gym.make(ENV_ID, excitation_frequency=FREQUENCY_HZ)
+        env.reset(seed=0)
+        batch = env.unwrapped.batch
+        if reference:
+            batch.play = batch.play_reference  # this env only
+        action = env.unwrapped.passive_action().astype(np.float32)
+        env.step(action)  # compile and warm caches outside the timing
+        return env, action
 
-    # the compiled loop and the step-by-step reference, repeat by repeat in turn
-    runs = {"compiled": timed(play_schedule), "reference": timed(play_schedule_reference)}
-    per_decision, steps, per_reference = [], [], []
+    row = np.zeros(1, dtype=np.int64)
+
+    def physics(env, action):
+        """One decision's physics alone: the compiled cycle, then the clock moved on."""
+        b = env.unwrapped.batch
+        n = b.physics(action[None].astype(np.float64), row)[0]
+        b.k[row] += n
+        b.cycle[row] += 1
+        return int(n[0])
+
+    runs = {"compiled": make(False), "reference": make(True), "physics": make(False)}
+    times = {k: [] for k in runs}
+    steps = []
     for _ in range(args.repeats):
-        for key, out in (("compiled", per_decision), ("reference", per_reference)):
-            env, action, n_steps = runs[key]
-            per_cycle.play_schedule = play_schedule if key == "compiled" else play_schedule_reference
+        for key, (env, action) in runs.items():
+            n = 0
             t0 = time.perf_counter()
-            for _ in range(DECISIONS):
-                env.step(action)
-            out.append((time.perf_counter() - t0) / DECISIONS)
-            if key == "compiled":
-                steps.append(n_steps)
-        per_cycle.play_schedule = play_schedule
+            if key == "physics":
+                for _ in range(DECISIONS):
+                    n += physics(env, action)
+            else:
+                for _ in range(DECISIONS):
+                    env.step(action)
+            times[key].append((time.perf_counter() - t0) / DECISIONS)
+            if key == "physics":
+                steps.append(n / DECISIONS)
+    per_decision, per_reference, per_physics = times["compiled"], times["reference"], times["physics"]
     load1 = os.getloadavg()
     med = statistics.median(per_decision)
     med_ref = statistics.median(per_reference)
+    med_phys = statistics.median(per_physics)
     res = {
         "env_id": ENV_ID,
         "excitation_frequency_hz": FREQUENCY_HZ,
@@ -87,6 +97,9 @@ def main(argv=None):
         "us_per_control_step_median": med / statistics.mean(steps) * 1e6,
         "reference_ms_per_decision_median": med_ref * 1e3,
         "reference_over_compiled": med_ref / med,
+        "physics_ms_per_decision_median": med_phys * 1e3,
+        "physics_ms_per_decision_all": [t * 1e3 for t in per_physics],
+        "compiled_over_physics": med / med_phys,
         "load_average_before_after": [load0[0], load1[0]],
         "cpu_count": os.cpu_count(),
         "damper_env_version": damper_env.__version__,
@@ -96,7 +109,8 @@ def main(argv=None):
     print(f"{ENV_ID} at {FREQUENCY_HZ} Hz, constant schedule: {res['ms_per_decision_median']:.2f} ms per decision "
           f"(median of {args.repeats} x {DECISIONS}; all: {', '.join(f'{t:.2f}' for t in res['ms_per_decision_all'])}), "
           f"{res['control_steps_per_decision']:.2f} control steps of 1 ms each; step-by-step reference "
-          f"{res['reference_ms_per_decision_median']:.2f} ms ({res['reference_over_compiled']:.2f}x); load average {load0[0]:.2f} / "
+          f"{res['reference_ms_per_decision_median']:.2f} ms ({res['reference_over_compiled']:.2f}x); the physics alone "
+          f"{res['physics_ms_per_decision_median']:.3f} ms (the env is {res['compiled_over_physics']:.2f}x it); load average {load0[0]:.2f} / "
           f"{load1[0]:.2f} on {os.cpu_count()} CPUs")
     pathlib.Path(args.out).write_text(json.dumps(res, indent=1))
     print(f"wrote {args.out}")

@@ -26,6 +26,7 @@ if CYCLE_ENV_ID not in registry:
     register(
         id=CYCLE_ENV_ID,
         entry_point="damper_env.envs.per_cycle:SemiActiveDamperCycleEnv",
+        vector_entry_point="damper_env.envs.cycle_vector:DamperCycleVectorEnv",
         max_episode_steps=CYCLE_MAX_EPISODE_STEPS,
     )
 

@@ -6,7 +6,8 @@
   ``Controller``, or None for the passive zero action) runs for ``settings.duration`` s and
   the window holds the 1 ms steps of the last ``settings.window`` s. Passive designs are this
   env with ``actuation="passive", damper_mass=m``; controllers run in the default semi-active env.
-* ``damper_env/SemiActiveDamperCycle-v0`` (per cycle): one env per frequency, reset alike; the
+* ``damper_env/SemiActiveDamperCycle-v0`` (per cycle): its native vector env, one sub-env per
+  frequency, reset alike; the
   policy ``policy(obs (n, obs_dim)) -> actions (n, act_dim)`` runs until the episode clock
   reaches ``settings.duration`` s (the decision in progress is completed: decisions end on
   the phase wrap). The window holds the 1 ms samples of ``info["*_history"]`` at t in
@@ -27,9 +28,9 @@ from __future__ import annotations
 import numpy as np
 
 from damper_env import CYCLE_ENV_ID, ENV_ID
+from damper_env.envs.cycle_vector import DamperCycleVectorEnv
 from damper_env.envs.per_cycle import (
     CONTROL_PERIOD,
-    SemiActiveDamperCycleEnv,
     root_stress,
     root_stress_coefficients,
 )
@@ -135,38 +136,45 @@ def evaluate_cycle_policy(policy, freqs, in_band, settings: EvalSettings, env_kw
     """Run ``policy(obs (n, obs_dim)) -> actions (n, act_dim)`` at each frequency of ``freqs``.
 
     ``policy=None`` holds each env's passive load (``env.passive_action()``; with
-    ``actuation="passive"`` the action is ignored anyway). The envs are stepped in lockstep;
-    an env whose clock has reached ``settings.duration`` is no longer stepped (its rows of the
-    batch are still passed to the policy and their actions discarded).
+    ``actuation="passive"`` the action is ignored anyway). One sub-env per frequency of the
+    per-cycle native vector env (each one the single env, bit for bit), every decision of
+    all of them in one batched pass; a sub-env whose clock has reached ``settings.duration``
+    is no longer played (its rows of the batch are still passed to the policy and their
+    actions discarded).
     """
     freqs = np.asarray(freqs, float)
     n = freqs.size
-    envs = [SemiActiveDamperCycleEnv(**(env_kwargs or {})) for _ in range(n)]
-    obs = np.stack([env.reset(seed=settings.seed, options={"excitation_frequency": float(f)})[0]
-                    for env, f in zip(envs, freqs)])
+    venv = DamperCycleVectorEnv(num_envs=n, max_episode_steps=None, **(env_kwargs or {}))
+    venv.reset_many([settings.seed] * n, [{"excitation_frequency": float(f)} for f in freqs])
+    batch = venv.batch
+    obs = venv.observe()
     if policy is None:
-        policy = ConstantPolicy(envs[0].passive_action())
+        policy = ConstantPolicy(batch.passive_action(0))
     dt = CONTROL_PERIOD
     n_steps = int(round(settings.duration / dt))
     k_lo = n_steps - int(round(settings.window / dt))  # window samples: k_lo < k <= n_steps (k = t / 1 ms)
     win = SteadyWindow(n)
-    k_now = np.array([int(round(env.sim.meas[0, MEAS.time] / dt)) for env in envs])
-    for i, env in enumerate(envs):  # the reset's cycle may already pass the window's start
-        if k_now[i] <= k_lo:
-            m = env.sim.meas[0]
-            win.mark_start(i, m[MEAS.energy_friction], m[MEAS.energy_actuator], m[MEAS.time])
+    meas = batch.sim.meas
+    k_now = np.rint(meas[:, MEAS.time] / dt).astype(np.int64)
+    for i in np.flatnonzero(k_now <= k_lo):  # the reset's cycle may already pass the window's start
+        win.mark_start(i, meas[i, MEAS.energy_friction], meas[i, MEAS.energy_actuator], meas[i, MEAS.time])
     active = k_now < n_steps
     while active.any():
         act = np.asarray(policy(obs), dtype=np.float64).reshape(n, -1)
-        for i in np.nonzero(active)[0]:
-            o, _, _, _, info = envs[i].step(act[i])
-            obs[i] = o
-            k = np.rint(info["time_history"] / dt).astype(np.int64)
+        if not np.all(np.isfinite(act)):
+            raise ValueError(f"{name}: the policy returned a non-finite action {act[~np.isfinite(act).all(1)][0]}")
+        rows = np.flatnonzero(active)
+        batch.play(np.clip(act[rows], -1.0, 1.0), rows)
+        obs[rows] = batch.obs[rows]
+        for i in rows:
+            h = batch.histories(i)
+            k = np.rint(h["time_history"] / dt).astype(np.int64)
             sel = (k > k_lo) & (k <= n_steps)
             if sel.any():
-                win.add(i, info["tip_history"][sel], info["root_stress_history"][sel],
-                        info["radial_load_history"][sel], info["friction_force_history"][sel])
-            ledger = (i, info["energy"]["friction"], info["actuator_work"], info["time"])
+                win.add(i, h["tip_history"][sel], h["root_stress_history"][sel], h["radial_load_history"][sel],
+                        h["friction_force_history"][sel])
+            ledger = (i, meas[i, MEAS.energy_friction].copy(), float(meas[i, MEAS.energy_actuator]),
+                      float(meas[i, MEAS.time]))
             if k[-1] <= k_lo:
                 win.mark_start(*ledger)
             if k[-1] >= n_steps:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from ..physics import core
@@ -15,7 +16,7 @@ from .actions import action_for_load, load_for_action
 from .config import OBS_BOUND, PLATFORM_REF, TIP_REF
 from .sim import OBS_LOAD, DamperSim
 
-__all__ = ["cycle_weights", "CycleClock", "play_schedule", "play_schedule_reference", "sample_rows", "check_samples", "harmonic_features",
+__all__ = ["cycle_weights", "CycleClock", "play_schedule_reference", "sample_rows", "check_samples", "harmonic_features",
            "FEATURE_BOUND", "N_FEATURES", "SAMPLE_FIELDS",
            "COL_TIME", "COL_TIPS", "COL_STRESS"]
 
@@ -80,31 +81,6 @@ class CycleClock:
         return (2.0 * math.pi * j - self.phase) / omega, (2.0 * math.pi * (j + 1) - self.phase) / omega
 
 
-def play_schedule(sim: DamperSim, a: np.ndarray, n: int, root_cols: list[int], gain: float = 1.0):
-    """Play the action's load schedule through env 0 of ``sim`` for ``n`` 1 ms steps.
-
-    Each step commands P(theta) = g (P0 + sum_k (c_k cos k theta + s_k sin k theta)), clipped to
-    [0, max_load], at the phase of the step's start, with g = ``gain`` (1: the action's loads
-    as they are; ``level_normalized``: the response level). Returns the measurement rows (n,
-    len(MEAS)), the root columns ``root_cols`` of the state (n, 4), obs 4 (n,) and the
-    commanded total loads (n,), each at the end of each step.
-
-    The whole cycle runs in one compiled call (``core.play_cycle``), which computes what
-    ``play_schedule_reference`` computes through ``DamperSim.step`` one step at a time.
-    """
-    max_load = sim.max_load
-    p0, cs, ss, meas, roots, obs_load, cmds = _schedule_buffers(a, n, root_cols, gain, max_load)
-    model, statics, obs_map, _ = next(sim._groups())
-    f_c = sim.passive_load(0)
-    cmd = np.zeros(1) if sim.semi_active else sim.command
-    core.play_cycle(model, sim.states, cmd, sim.exc, sim.cfg.substeps, sim.msq, sim.tip_mean, sim.mean_rate, statics,
-                    sim.meas, obs_map, sim.obs, sim.dissipative, sim.semi_active, f_c, float(p0), cs, ss, max_load,
-                    OBS_LOAD, root_cols, meas, roots, obs_load, cmds)
-    if sim.semi_active:
-        sim.command = cmd
-    return meas, roots, obs_load, cmds
-
-
 def _schedule_buffers(a, n: int, root_cols, gain: float, max_load: float):
     """The schedule's coefficients (P0, c_k, s_k in N, times ``gain``) and the output arrays of
     ``n`` steps."""
@@ -115,9 +91,16 @@ def _schedule_buffers(a, n: int, root_cols, gain: float, max_load: float):
 
 
 def play_schedule_reference(sim: DamperSim, a: np.ndarray, n: int, root_cols: list[int], gain: float = 1.0):
-    """``play_schedule`` one 1 ms step at a time through ``DamperSim.step``: the slow reference
-    the compiled loop is tested against (``tests/envs/test_per_cycle.py``); same arguments
-    and returns."""
+    """Play the action's load schedule through env 0 of ``sim`` for ``n`` 1 ms steps, one step at
+    a time through ``DamperSim.step``: the slow reference of ``core.play_cycles`` (what
+    ``CycleBatch.play`` runs; ``tests/envs/test_per_cycle.py``).
+
+    Each step commands P(theta) = g (P0 + sum_k (c_k cos k theta + s_k sin k theta)), clipped to
+    [0, max_load], at the phase of the step's start, with g = ``gain`` (1: the action's loads
+    as they are; ``level_normalized``: the response level). Returns the measurement rows (n,
+    len(MEAS)), the root columns ``root_cols`` of the state (n, 4), obs 4 (n,) and the
+    commanded total loads (n,), each at the end of each step.
+    """
     max_load = sim.max_load
     h = (a.size - 1) // 2
     p0, cs, ss, meas, roots, obs_load, cmds = _schedule_buffers(a, n, root_cols, gain, max_load)
@@ -189,3 +172,116 @@ def harmonic_features(rows: np.ndarray, t_a: float, t_b: float, out: np.ndarray)
     f[6:8] = tips[:, 1] @ c2, tips[:, 1] @ s2
     f[8:10] = wd[:, 2] @ c1, wd[:, 2] @ s1
     return ms, mss
+
+
+# ------------------------------------------------------------------ the compiled path
+
+
+@numba.njit(cache=True)
+def _cycle_features(meas, roots, n_steps, env_rows, cols, coef, t_a, t_b, carry, n_carry, rows, feats, ms, mss,
+                    load_mean, obs_load, tip_ref, platform_ref, bound):
+    """``sample_rows``, ``check_samples`` and ``harmonic_features`` of each env ``env_rows[r]``'s
+    cycle, compiled: the same formulas, summed in sample order (so equal to the numpy path
+    at rounding level, not bit for bit). ``meas`` (n_env, cap, n_meas), ``roots`` (n_env,
+    cap, 4) and ``obs_load`` (n_env, cap) hold the cycle's ``n_steps[r]`` steps; ``carry``
+    (n_env, 2, 8) the last two sample rows of the cycle before, replaced by this cycle's;
+    ``rows`` (n_env, cap + 2, 8) receives the carried and the new sample rows. ``cols``:
+    the measurement columns of time, tip L, tip R, relative displacement, phase sin, cos.
+    Fills ``feats`` (n_env, 10), ``ms``, ``mss`` (n_env, 2) and ``load_mean`` (n_env,).
+    Returns the first env whose samples break the divergence guard, or -1."""
+    for r in range(env_rows.shape[0]):
+        e = env_rows[r]
+        m = n_steps[r]
+        nc = n_carry[e]
+        for i in range(nc):
+            for j in range(8):
+                rows[e, i, j] = carry[e, 2 - nc + i, j]
+        ok = True
+        lsum = 0.0
+        for i in range(m):
+            q = rows[e, i + nc]
+            q[0] = meas[e, i, cols[0]]
+            q[1] = meas[e, i, cols[1]]
+            q[2] = meas[e, i, cols[2]]
+            q[3] = meas[e, i, cols[3]] / platform_ref
+            q[4] = meas[e, i, cols[4]]
+            q[5] = meas[e, i, cols[5]]
+            q[6] = roots[e, i, 0] * coef[0] + roots[e, i, 1] * coef[1]
+            q[7] = roots[e, i, 2] * coef[0] + roots[e, i, 3] * coef[1]
+            if not (abs(q[1]) / tip_ref <= bound and abs(q[2]) / tip_ref <= bound and abs(q[3]) <= bound):
+                ok = False
+            lsum += obs_load[e, i]
+        if not ok:
+            return e
+        load_mean[e] = lsum / m
+        nt = m + nc
+        # trapezoidal weights over [t_a, t_b] (cycle_weights)
+        ta = min(max(t_a[e], rows[e, 0, 0]), rows[e, nt - 1, 0])
+        tb = min(max(t_b[e], ta), rows[e, nt - 1, 0])
+        w = np.zeros(nt)
+        for i in range(nt - 1):
+            s0 = rows[e, i, 0]
+            s1 = rows[e, i + 1, 0]
+            u = min(max(ta, s0), s1)
+            v = min(max(tb, s0), s1)
+            length = v - u
+            dt = s1 - s0
+            au = (u - s0) / dt
+            av = (v - s0) / dt
+            w[i] += length * (2.0 - au - av) * 0.5
+            w[i + 1] += length * (au + av) * 0.5
+        span = 0.0
+        for i in range(nt):
+            span += w[i]
+        mean = np.zeros(5)  # tips L, R, platform gap, stresses L, R
+        for i in range(nt):
+            for c in range(3):
+                mean[c] += w[i] * rows[e, i, 1 + c]
+            mean[3] += w[i] * rows[e, i, 6]
+            mean[4] += w[i] * rows[e, i, 7]
+        for c in range(5):
+            mean[c] /= span
+        f = np.zeros(10)
+        msl = 0.0
+        msr = 0.0
+        ssl = 0.0
+        ssr = 0.0
+        g = 2.0 / span
+        for i in range(nt):
+            dl = rows[e, i, 1] - mean[0]
+            dr = rows[e, i, 2] - mean[1]
+            dp = rows[e, i, 3] - mean[2]
+            gl = rows[e, i, 6] - mean[3]
+            gr = rows[e, i, 7] - mean[4]
+            msl += w[i] * dl * dl
+            msr += w[i] * dr * dr
+            ssl += w[i] * gl * gl
+            ssr += w[i] * gr * gr
+            s1 = rows[e, i, 4]
+            c1 = rows[e, i, 5]
+            c2 = c1 * c1 - s1 * s1
+            s2 = 2.0 * s1 * c1
+            tl = g * w[i] * dl / tip_ref
+            tr = g * w[i] * dr / tip_ref
+            tp = g * w[i] * dp
+            f[0] += tl * c1
+            f[1] += tl * s1
+            f[2] += tr * c1
+            f[3] += tr * s1
+            f[4] += tl * c2
+            f[5] += tl * s2
+            f[6] += tr * c2
+            f[7] += tr * s2
+            f[8] += tp * c1
+            f[9] += tp * s1
+        for c in range(10):
+            feats[e, c] = f[c]
+        ms[e, 0] = msl / span
+        ms[e, 1] = msr / span
+        mss[e, 0] = ssl / span
+        mss[e, 1] = ssr / span
+        for i in range(2):
+            for j in range(8):
+                carry[e, i, j] = rows[e, nt - 2 + i, j]
+        n_carry[e] = 2
+    return -1

@@ -2,38 +2,21 @@
 
 from __future__ import annotations
 
-import math
-
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from ..physics.fields import MEAS
 from ..physics.params import check_real
 from ..physics.stress import (  # root_stress*, STRESS_REF: moved to physics.stress; re-exported for existing imports
     STRESS_REF,
-    root_dofs,
     root_stress,
     root_stress_coefficients,
 )
 from .actions import action_array, action_for_load
-from .config import TIP_REF, EnvConfig, _reset_options, check_bool, draw_context, make_config
-from .contexts import CONTEXT_NAMES
-from .cycle import (  # cycle_weights: moved to cycle; re-exported for existing imports
-    COL_STRESS,
-    COL_TIME,
-    COL_TIPS,
-    FEATURE_BOUND,
-    N_FEATURES,
-    CycleClock,
-    check_samples,
-    cycle_weights,
-    harmonic_features,
-    play_schedule,
-    sample_rows,
-)
+from .config import EnvConfig, _reset_options, check_bool, draw_context, make_config
+from .cycle import cycle_weights  # moved to cycle; re-exported for existing imports
+from .cycle_batch import CONTROL_PERIOD, LEVEL_CEILING, LEVEL_FLOOR, LEVEL_TIP_BOUND, CycleBatch  # noqa: F401
 from .render import RenderMixin
-from .sim import OBS_FREQUENCY, OBS_LOAD, DamperSim, obs_space
 
 __all__ = [
     "SemiActiveDamperCycleEnv",
@@ -45,17 +28,10 @@ __all__ = [
     "HARMONICS_ALLOWED",
 ]
 
-#: period of the inner 1 ms control loop that plays the load schedule, s
-CONTROL_PERIOD = 1.0e-3
 #: accepted values of ``harmonics`` (number of load harmonics the action sets)
 HARMONICS_ALLOWED = (1, 2, 3)
 #: lowest accepted excitation frequency, Hz: a decision spans at most 1000 control periods (1 s)
 MIN_FREQUENCY = 1.0
-#: ``level_normalized``: the response level is clipped to [LEVEL_FLOOR, LEVEL_CEILING] m (1 um:
-#: far below any excited response; 20 m: the divergence guard's bound on a tip), and the tip
-#: features in its units are within +-LEVEL_TIP_BOUND (provably +-2)
-LEVEL_FLOOR, LEVEL_CEILING, LEVEL_TIP_BOUND = 1.0e-6, 20.0, 4.0
-
 
 def _allowed_values(name: str, value, allowed) -> int:
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value not in allowed:
@@ -254,41 +230,15 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         if excitation_frequency is not None:
             check_real("excitation_frequency", excitation_frequency, MIN_FREQUENCY, None, low_open=False)
         self.render_mode = render_mode
-        self.sim = DamperSim(self.cfg, 1)
+        self.batch = CycleBatch(self.cfg, 1, self.harmonics, self.effort_weight, self.stress_weight,
+                                self.level_normalized)
+        self.sim = self.batch.sim
         self.frequency_band = self.cfg.frequency_band
         n_act = 1 + 2 * self.harmonics
         self.action_space = spaces.Box(-1.0, 1.0, shape=(n_act,), dtype=np.float32)
-        base = obs_space(False)  # the 1 ms env's bounds of its load and frequency
-        n_ctx = len(CONTEXT_NAMES) if self.cfg.observe_context else 0
-        n_lvl = 1 if self.level_normalized else 0
-        n_obs = N_FEATURES + 1 + n_act + 1 + n_lvl + n_ctx
-        low = np.full(n_obs, -FEATURE_BOUND, dtype=np.float32)
-        high = np.full(n_obs, FEATURE_BOUND, dtype=np.float32)
-        i_load = N_FEATURES
-        low[i_load], high[i_load] = base.low[OBS_LOAD], base.high[OBS_LOAD]
-        low[i_load + 1 : i_load + 1 + n_act] = -1.0
-        high[i_load + 1 : i_load + 1 + n_act] = 1.0
-        self._i_freq = i_freq = i_load + 1 + n_act
-        low[i_freq], high[i_freq] = base.low[OBS_FREQUENCY], base.high[OBS_FREQUENCY]
-        if n_lvl:  # tips in units of the level (Cauchy-Schwarz: |a_h| <= 2 rms <= 2 level), the platform
-            # in units of the level's share of TIP_REF, and log(level / TIP_REF)
-            low[:8], high[:8] = -LEVEL_TIP_BOUND, LEVEL_TIP_BOUND
-            low[8:10], high[8:10] = -FEATURE_BOUND * TIP_REF / LEVEL_FLOOR, FEATURE_BOUND * TIP_REF / LEVEL_FLOOR
-            low[i_freq + 1], high[i_freq + 1] = math.log(LEVEL_FLOOR / TIP_REF), math.log(LEVEL_CEILING / TIP_REF)
-        if n_ctx:
-            low[i_freq + 1 + n_lvl :], high[i_freq + 1 + n_lvl :] = self.cfg.contexts.scale_bounds()
-        self.observation_space = spaces.Box(low, high, dtype=np.float32)
-        self._i_load = i_load
-        self._coef = root_stress_coefficients(self.cfg.scenario)
-        self._root_cols = root_dofs(self.cfg.scenario)
+        self.observation_space = self.batch.space
+        self._i_load, self._i_freq = self.batch.i_load, self.batch.i_freq
         self._renderer = None
-        self._prev = np.zeros(n_act)
-        self._cycle = 0
-        self._k = 0  # 1 ms steps since reset
-        self._clock: CycleClock | None = None
-        self._carry = None
-        self._obs = np.zeros(n_obs, dtype=np.float32)
-        self._mss = np.zeros(2)
 
     @property
     def model(self):
@@ -300,9 +250,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
 
     def passive_action(self) -> np.ndarray:
         """The action that holds the passive (centrifugal minus gravity) load, zero harmonics."""
-        a = np.zeros(self.action_space.shape[0])
-        a[0] = float(np.clip(self.sim.passive_action(), -1.0, 1.0))
-        return a
+        return self.batch.passive_action(0)
 
     def action_for_schedule(self, mean: float, cos=(), sin=()) -> np.ndarray:
         """The action whose schedule is ``mean + sum_k cos[k-1] cos k theta + sin[k-1] sin k theta`` (N)."""
@@ -321,100 +269,30 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         freq = check_real("excitation_frequency", freq, MIN_FREQUENCY, None, low_open=False)
         self.np_random.uniform(0.0, 2 * np.pi)  # the 1 ms env's phase draw, unused here
         ctx = draw_context(cfg, options, self.np_random)
-        if ctx is not None:
-            self.sim.set_context(0, ctx)
-        # theta = omega t + phase; the warm-up ends at t_warm and the sim's clock restarts there
-        n_warm = int(round(cfg.warmup / self.sim.model.substep)) if (start == "settled" and cfg.warmup > 0) else 0
-        t_warm = n_warm * self.sim.model.substep
-        phase0 = -math.remainder(2.0 * math.pi * freq * t_warm, 2.0 * math.pi)
-        sim = self.sim
-        sim.reset_index(0, freq, phase0, start)
-        phase = math.remainder(float(sim.exc[0, 2]), 2.0 * math.pi)  # ~1e-13 rad
-        self._clock = CycleClock(phase, freq, CONTROL_PERIOD)
-        self._cycle = 0
-        self._k = 0
-        self._prev = self.passive_action()
-        self._gain = 1.0  # the reset's cycle plays the passive load as it is
-        self._carry = sample_rows(sim.meas[:1], sim.states[:1, self._root_cols], self._coef)
+        b = self.batch
+        b.begin(0, freq, start, ctx)
         # one cycle under the passive load: the first observation's features
-        self._run_cycle(self._prev)
-        return self._observe(0.0, 0.0, 0.0)
+        b.play(b.prev[:1], _ROW0)
+        b.vibration[0] = b.effort[0] = b.stress[0] = 0.0
+        return self._observe()
 
     # ------------------------------------------------------------------------- step
     def step(self, action):
         n = self.action_space.shape[0]
         a = action_array(action, n, ((n,), (1, n)),
                          f"a finite real int/float array of {n} elements, shape ({n},) or (1, {n}); clipped to [-1, 1]")
-        ms = self._run_cycle(a)
-        vib = -(ms[0] + ms[1]) / TIP_REF**2
-        eff = -self.effort_weight * float(np.sum((a - self._prev) ** 2)) if self.effort_weight else 0.0
-        strs = -self.stress_weight * float(self._mss.sum()) / STRESS_REF**2 if self.stress_weight else 0.0
-        if self.sim.reward_weight is not None:  # reward_normalization
-            vib *= float(self.sim.reward_weight[0])
-            strs *= float(self.sim.reward_weight[0])
-        self._prev = a
-        self._fill_prev()
-        obs, info = self._observe(vib, eff, strs)
-        return obs, float(vib + eff + strs), False, False, info
+        b = self.batch
+        b.play(a[None], _ROW0)
+        obs, info = self._observe()
+        return obs, float(b.vibration[0] + b.effort[0] + b.stress[0]), False, False, info
 
-    # ----------------------------------------------------------------- inner loop
-    def _run_cycle(self, a: np.ndarray) -> np.ndarray:
-        """Play decision ``a`` over the next cycle; fill the observation's features and the
-        histories; return the tips' mean squares (m^2)."""
-        sim = self.sim
-        n = self._clock.steps(self._cycle, self._k)
-        meas, roots, obs_load, cmds = play_schedule(sim, a, n, self._root_cols, self._gain)
-        rows = sample_rows(meas, roots, self._coef)
-        self._k += n
-        check_samples(rows)
-        # the cycle [t_a, t_b] between two wraps of theta, over the carried and the new samples
-        j = self._cycle
-        t_a, t_b = self._clock.window(j)
-        allr = np.concatenate([self._carry, rows])
-        f = self._obs
-        ms, self._mss = harmonic_features(allr, t_a, t_b, f)
-        lo, hi = self.observation_space.low, self.observation_space.high
-        il = self._i_load
-        f[il] = np.clip(obs_load.mean(), lo[il], hi[il])
-        i_f = self._i_freq
-        f[i_f] = np.clip(sim.obs[0, OBS_FREQUENCY], lo[i_f], hi[i_f])
-        if self.level_normalized:
-            # the response level: the larger tip's amplitude, sqrt(2 ms) (its amplitude in steady
-            # harmonic motion), as a gain on TIP_REF; the next schedule's loads scale with it
-            level = min(max(math.sqrt(2.0 * max(ms[0], ms[1])), LEVEL_FLOOR), LEVEL_CEILING)
-            self._gain = level / TIP_REF
-            f[:N_FEATURES] /= self._gain
-            f[i_f + 1] = math.log(self._gain)
-        if self.cfg.observe_context:
-            f[-len(CONTEXT_NAMES) :] = sim.observed_context()[0]
-        np.clip(f[:N_FEATURES], lo[:N_FEATURES], hi[:N_FEATURES], out=f[:N_FEATURES])  # float32 rounding at the bound only
-        self._fill_prev()
-        self._carry = allr[-2:].copy()
-        self._cycle = j + 1
-        self._hist = {
-            "time_history": rows[:, COL_TIME].copy(),
-            "tip_history": rows[:, COL_TIPS].copy(),
-            "root_stress_history": rows[:, COL_STRESS].copy(),
-            "radial_load_history": meas[:, MEAS.radial_load].copy(),
-            "load_command_history": cmds if sim.semi_active else np.full(n, sim.passive_load(0)),
-            "friction_force_history": meas[:, MEAS.friction].copy(),
-        }
-        self._ms = ms
-        return ms
-
-    def _fill_prev(self):
-        il = self._i_load
-        self._obs[il + 1 : il + 1 + self._prev.size] = self._prev
-
-    def _observe(self, vib: float, eff: float, strs: float):
+    def _observe(self):
         """(observation, info) at the end of the cycle just run; draws a human frame."""
-        info = self.sim.infos(row=0, reward_vibration=[vib], reward_effort=[eff], reward_stress=[strs])
-        del info["tip_amplitude_sq"]
-        info["mean_square_tip"] = np.asarray(self._ms, float).copy()
-        info["mean_square_root_stress"] = np.asarray(self._mss, float).copy()
-        info["cycle_steps"] = int(self._hist["time_history"].size)
-        info["cycle"] = int(self._cycle - 1)
-        info.update(self._hist)
+        info = self.batch.info(0)
         if self.render_mode == "human":
             self.render()
-        return self._obs.copy(), info
+        return self.batch.obs[0].copy(), info
+
+
+#: the batch row of the single env
+_ROW0 = np.zeros(1, dtype=np.int64)

@@ -144,6 +144,24 @@ class DamperVectorEnv(VectorEnv):
         for i in np.flatnonzero(done):
             self.reset_index(int(i))
 
+    # what ``SB3VecEnv`` calls (``DamperCycleVectorEnv`` has the same) ----------------
+    def reset_many(self, seeds, options) -> None:
+        """Reset every sub-env, ``seeds[i]`` and ``options[i]`` each."""
+        for i in range(self.num_envs):
+            self.reset_index(i, seeds[i], options[i])
+
+    def observe(self) -> np.ndarray:
+        return self.sim.observation()
+
+    def sb3_step(self, actions, limits):
+        """Every sub-env one step, for ``SB3VecEnv``: (reward, truncated, per-env infos)."""
+        msq, reward, vib, eff, trunc = self.step_batch(actions, limits)
+        return reward, trunc, split_infos(self.sim.infos(msq, reward_vibration=vib, reward_effort=eff), self.num_envs)
+
+    def sb3_infos(self) -> list[dict]:
+        """Per-env info dicts of sub-envs just reset (zero tip measures and reward terms)."""
+        return split_infos(self.sim.reset_infos(), self.num_envs)
+
     def render(self):
         if self.render_mode != "rgb_array":
             return None
@@ -194,18 +212,22 @@ class SB3VecEnv(_SB3VecEnv):
       returned for each index.
     """
 
+    #: the batched env under the adapter, and the single env whose conventions it keeps
+    vector_class = DamperVectorEnv
+    single_class = SemiActiveDamperEnv
+
     def __init__(self, num_envs: int = 1, seed: int | None = None, reseed_on_reset: bool = False,
                  render_mode: str | None = None, **kwargs: Any):
         reseed_on_reset = check_bool("reseed_on_reset", reseed_on_reset)
         if seed is not None and (isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer))):
             raise TypeError(f"seed={seed!r} must be an integer or None")
-        self.venv = DamperVectorEnv(num_envs=num_envs, render_mode=render_mode, **kwargs)
+        self.venv = self.vector_class(num_envs=num_envs, render_mode=render_mode, **kwargs)
         self._limits = np.full(self.venv.num_envs, _NO_LIMIT, dtype=np.int64)
         if self.venv.max_episode_steps is not None:
             self._limits[:] = self.venv.max_episode_steps
         # SB3's base class reads render_mode through get_attr
         super().__init__(self.venv.num_envs, self.venv.single_observation_space, self.venv.single_action_space)
-        self.metadata = {**self.metadata, "render_fps": SemiActiveDamperEnv.metadata["render_fps"]}
+        self.metadata = {**self.metadata, "render_fps": self.single_class.metadata["render_fps"]}
         self._seed = seed
         # an evaluation env replays the same episodes (frequencies, phases) at every reset
         self._fixed_seed = seed if reseed_on_reset else None
@@ -215,12 +237,11 @@ class SB3VecEnv(_SB3VecEnv):
     def reset(self):
         v = self.venv
         seeds = _seeds(self._seed, self.num_envs)
-        for i, s in enumerate(seeds):
-            v.reset_index(i, s, self._options[i] or None)
+        v.reset_many(seeds, [o or None for o in self._options])
         self._seed = self._fixed_seed  # seed once, as SB3's DummyVecEnv does, unless fixed
         self._reset_options()  # options too are used once, as in DummyVecEnv
-        self.reset_infos = split_infos(v.sim.reset_infos(), self.num_envs)
-        return v.sim.observation()
+        self.reset_infos = v.sb3_infos()
+        return v.observe()
 
     def seed(self, seed: int | None = None):
         self._seed = seed
@@ -250,9 +271,8 @@ class SB3VecEnv(_SB3VecEnv):
     def step_wait(self):
         v = self.venv
         n = self.num_envs
-        msq, reward, vib, eff, trunc = v.step_batch(self._actions, self._limits)
-        obs = v.sim.observation()
-        infos = split_infos(v.sim.infos(msq, reward_vibration=vib, reward_effort=eff), n)
+        reward, trunc, infos = v.sb3_step(self._actions, self._limits)
+        obs = v.observe()
         for i in range(n):
             infos[i]["TimeLimit.truncated"] = bool(trunc[i])
         if trunc.any():
@@ -260,8 +280,8 @@ class SB3VecEnv(_SB3VecEnv):
             for i in np.flatnonzero(trunc):
                 infos[int(i)]["terminal_observation"] = obs[int(i)].copy()
             v.reset_where(trunc)
-            obs = v.sim.observation()
-            fresh = split_infos(v.sim.reset_infos(), n)
+            obs = v.observe()
+            fresh = v.sb3_infos()
             for i in np.flatnonzero(trunc):
                 self.reset_infos[int(i)] = fresh[int(i)]
         return obs, reward.astype(np.float32), trunc.copy(), infos
@@ -305,7 +325,7 @@ class SB3VecEnv(_SB3VecEnv):
             out = []
             for i in idx:
                 v.reset_index(i, *method_args, **method_kwargs)
-                out.append((v.sim.observation()[i], split_infos(v.sim.reset_infos(), v.num_envs)[i]))
+                out.append((v.observe()[i], v.sb3_infos()[i]))
             return out
         if method_name == "render":
             if method_args or method_kwargs:

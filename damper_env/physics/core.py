@@ -17,7 +17,7 @@ import numpy as np
 from .fields import HIST_FIELDS, MEAS, MEAS_FIELDS, MeasColumns  # noqa: F401  (moved to fields; re-exported)
 from .model import AUGMENTED_TAIL, DamperModel, Layout
 
-__all__ = ["advance", "measure", "step_and_measure", "DivergenceError", "mean_rate_for", "HIST_FIELDS", "MEAS_FIELDS",
+__all__ = ["advance", "measure", "step_and_measure", "play_cycles", "DivergenceError", "mean_rate_for", "HIST_FIELDS", "MEAS_FIELDS",
            "MEAS"]
 
 OPEN, STICK, SLIP_POS, SLIP_NEG = 0, 1, 2, 3
@@ -570,8 +570,8 @@ def _play_cycle(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n
                 out_meas, out_roots, out_obs_load, out_cmds):
     """``n`` control periods of one env under the schedule P(theta) = p0 + sum_k cs[k] cos (k+1)
     theta + ss[k] sin (k+1) theta (N), sampled at each period's start from the measured phase,
-    clipped to [0, max_load] and commanded as the env's action is (``envs.cycle.play_schedule``
-    computes the same, operation for operation, in Python). Returns the step index at which a
+    clipped to [0, max_load] and commanded as the env's action is (``envs.cycle.play_schedule_reference``
+    computes the same, operation for operation, through ``DamperSim.step``). Returns the step index at which a
     tip measure passed ``limit`` (divergence), or -1."""
     nh = cs.shape[0]
     for i in range(out_cmds.shape[0]):
@@ -602,25 +602,50 @@ def _play_cycle(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n
     return -1
 
 
-def play_cycle(model: DamperModel, states, command, exc, n_sub: int, msq, tip_mean, mean_rate, statics, meas,
-               obs_map, obs, dissipative: bool, semi_active: bool, f_c: float, p0: float, cs, ss, max_load: float,
-               i_load: int, root_cols, out_meas, out_roots, out_obs_load, out_cmds) -> None:
-    """One env (row 0 of ``states``) through ``out_cmds.size`` control periods of a load schedule
-    in one compiled call (``_play_cycle``): ``step_and_measure`` once per period, with the
-    command that ``envs.sim.DamperSim.step`` would compute from the schedule's action. Fills
-    the per-period measurement rows, root columns, observed load and commanded load, and
-    leaves ``command`` (1,) at the last command; ``f_c`` is the load the command is counted
-    from (``DamperSim.f_c``). Raises ``DivergenceError``."""
-    bad = _play_cycle(
+@numba.njit(cache=True)
+def _play_cycles(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc,
+                 msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay,
+                 semi_active, f_cmd, p0, cs, ss, max_load, i_sin, i_cos, i_load, root_cols, limit,
+                 env_rows, n_steps, out_meas, out_roots, out_obs_load, out_cmds):
+    """``_play_cycle`` for each env ``env_rows[r]`` of the batch (one model), through its own
+    ``n_steps[r]`` control periods under its own schedule (``p0[e]``, ``cs[e]``, ``ss[e]``,
+    counted from ``f_cmd[e]``); the outputs are padded, (n_env, max steps, ...). Envs are
+    independent, so each runs its whole cycle before the next: the same operations, in the
+    same order, as one ``_play_cycle`` per env. Returns the first env that diverged, or -1."""
+    for r in range(env_rows.shape[0]):
+        e = env_rows[r]
+        m = n_steps[r]
+        bad = _play_cycle(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean[e : e + 1], alpha, n_sub,
+                          states[e : e + 1], pcmd[e : e + 1], exc[e : e + 1], msq[e : e + 1], M, K, wl, wr, f_c,
+                          statics, out[e : e + 1], oidx, oscale, ooff, obs[e : e + 1], diss, ivr, lay,
+                          semi_active, f_cmd[e], p0[e], cs[e], ss[e], max_load, i_sin, i_cos, i_load, root_cols,
+                          limit, out_meas[e, :m], out_roots[e, :m], out_obs_load[e, :m], out_cmds[e, :m])
+        if bad >= 0:
+            return e
+    return -1
+
+
+def play_cycles(model: DamperModel, states, command, exc, n_sub: int, msq, tip_mean, mean_rate, statics, meas,
+                obs_map, obs, dissipative: bool, semi_active: bool, f_c, p0, cs, ss, max_load: float, i_load: int,
+                root_cols, env_rows, n_steps, out_meas, out_roots, out_obs_load, out_cmds) -> None:
+    """``_play_cycle`` for the envs ``env_rows`` of a batch that share ``model``, each through its
+    own ``n_steps`` control periods under its own schedule, in one compiled call. Per-env
+    arguments are arrays over the whole batch: ``f_c`` (n_env,), ``p0`` (n_env,), ``cs`` and
+    ``ss`` (n_env, harmonics); the outputs are padded to (n_env, max(n_steps), ...), each env's
+    rows ``[:n_steps]`` filled. ``command`` (n_env,) is left at each env's last command.
+    Raises ``DivergenceError``."""
+    bad = _play_cycles(
         *_step_args(model, states, command, exc, n_sub, msq, tip_mean, mean_rate, statics, meas, obs_map, obs,
                     dissipative),
-        bool(semi_active), float(f_c), float(p0), np.ascontiguousarray(cs, float), np.ascontiguousarray(ss, float),
+        bool(semi_active), np.ascontiguousarray(f_c, float), np.ascontiguousarray(p0, float),
+        np.ascontiguousarray(cs, float), np.ascontiguousarray(ss, float),
         float(max_load), int(MEAS.phase_sin), int(MEAS.phase_cos), int(i_load),
         np.ascontiguousarray(root_cols, np.int64), float(model.scenario.beam.length**2),
+        np.ascontiguousarray(env_rows, np.int64), np.ascontiguousarray(n_steps, np.int64),
         out_meas, out_roots, out_obs_load, out_cmds,
     )
     if bad >= 0:
-        raise _divergence(model, "")
+        raise _divergence(model, f" in env {bad}")
 
 
 def _divergence(model: DamperModel, where: str) -> DivergenceError:

@@ -6,6 +6,11 @@ reward formulas were merged into one (issue 17: 1e-12 relative). On another CPU 
 library versions, BLAS and numba may round differently in the last bit, and a stick-slip
 transition can then fall on the other side of a bisection point, so there the check is
 loose (1e-6 relative to each array's scale): it still catches any change of behaviour.
+
+The per-cycle modes' harmonic features are computed in the compiled core since issue 20,
+summed in sample order instead of numpy's: their mean squares and reward terms may move at
+rounding level (1e-9 relative, the issue's bound; 8e-16 measured) and the float32
+observation by one float32 rounding (1e-6); their physics stays bit for bit.
 """
 
 from __future__ import annotations
@@ -32,10 +37,19 @@ def replay(tmp_path_factory):
     return out
 
 
+#: the per-cycle modes' keys that the compiled features compute (see the module docstring)
+CYCLE_FEATURE_KEYS = ("info.mean_square_tip", "info.mean_square_root_stress")
+
+
 def _tolerance(key: str) -> float:
     if not SAME_MACHINE:
         return 1e-6
-    leaf = key.split("/", 1)[1]
+    mode, leaf = key.split("/", 1)
+    if mode.startswith("cycle_"):
+        if leaf == "obs":
+            return 1e-6
+        if leaf in CYCLE_FEATURE_KEYS or leaf in harness.REWARD_KEYS:
+            return 1e-9
     if any(leaf == r or leaf.endswith(r.removeprefix("info")) and leaf.startswith("info") for r in harness.REWARD_KEYS):
         return 1e-12
     return 0.0
