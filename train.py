@@ -117,7 +117,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--checkpoint-freq", type=_int_at_least(1), default=None,
                     help="timesteps between checkpoints (None: a tenth of the budget)")
     ap.add_argument("--vec-env", choices=("native", "dummy"), default="native",
-                    help="native: batched physics (SB3VecEnv); dummy: make_vec_env of single envs")
+                    help="native: batched physics (SB3VecEnv, SB3CycleVecEnv); dummy: make_vec_env of single envs")
     ap.add_argument("--threads", type=_int_at_least(1), default=1, help="torch threads (1 is fastest for small nets)")
     ap.add_argument("--no-progress", action="store_true", help="disable the progress bar")
     return ap

@@ -89,6 +89,8 @@ SCREEN = "benchmarks/results_evaluate_screen.json"
 ENVELOPE = "docs/results/envelope/summary.json"
 ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
 THROUGHPUT = "benchmarks/results_contexts_throughput.json"
+CYCLE = "benchmarks/results_cycle.json"
+SPLIT = "benchmarks/results_training_split.json"
 PILOTS = "benchmarks/results_envelope_pilots.json"
 
 
@@ -440,7 +442,39 @@ def contexts_throughput() -> str:
                   "`contexts=\"envelope\"`, decisions/s", "ratio (median of pairs)"], rows)
 
 
+def cycle() -> str:
+    c = load(CYCLE)
+    rows = [["one decision, single env through `gymnasium.make` (constant schedule, 23.5 Hz, "
+             f"{c['control_steps_per_decision']:.1f} steps of 1 ms)", f"{c['ms_per_decision_median']:.2f} ms", "1"],
+            ["the physics it contains alone (`CycleBatch.physics`)", f"{c['physics_ms_per_decision_median']:.2f} ms",
+             f"env = **{c['compiled_over_physics']:.2f}×** physics"],
+            ["the step-by-step reference (before issue 20: `DamperSim.step` per 1 ms, numpy features)",
+             f"{c['reference_ms_per_decision_median']:.2f} ms", f"{c['reference_over_compiled']:.2f}× slower"]]
+    for key, label in (("constant_16_envs_23.5Hz", "constant schedule"), ("random_16_envs_23.5Hz", "random schedules")):
+        v = c["vector"][key]
+        rows.append([f"native vector env vs `SyncVectorEnv`, 16 envs at 23.5 Hz, {label}",
+                     f"{thousands(v['native_decisions_per_s'])} vs {thousands(v['sync_decisions_per_s'])} decisions/s",
+                     f"**{v['native_over_sync']:.2f}×**"])
+    v = c["vector"]["constant_16_envs_22-29Hz"]
+    rows.append(["native vector env, 16 envs at 16 frequencies over 22–29 Hz, constant schedule",
+                 f"{thousands(v['native_decisions_per_s'])} decisions/s", ""])
+    return table(["per-cycle env (`bench_cycle.py --vector`)", "cost", "ratio"], rows)
+
+
+def training_split() -> str:
+    t = load(SPLIT)
+    labels = {"updates": "SAC gradient steps (`SAC.train`)", "env_physics": "training env: compiled cycles",
+              "env_python": "training env: the rest of its decisions", "model_builds": "a model per new context",
+              "settled_starts": "settled starts (2 s warm-ups)", "evaluations": "evaluations (`EvalCallback`)",
+              "total": "total"}
+    rows = [[labels[k], f"{t['seconds'][k]:.1f} s", f"{t['ms_per_decision'][k]:.2f} ms",
+             "" if k == "total" else f"{100 * t['share_of_total'][k]:.0f} %"] for k in labels]
+    return table([f"{t['decisions']} decisions of the default run, profiled", "time", "per decision", "share"], rows)
+
+
 TABLES = {
+    "cycle": cycle,
+    "training-split": training_split,
     "envelope": envelope,
     "envelope-means": envelope_means,
     "contexts-throughput": contexts_throughput,
@@ -460,6 +494,8 @@ TABLES = {
 }
 
 SOURCES = {
+    "cycle": [CYCLE],
+    "training-split": [SPLIT],
     "envelope": [ENVELOPE, ENVELOPE_NOMINAL_RUN],
     "envelope-means": [ENVELOPE, ENVELOPE_NOMINAL_RUN],
     "contexts-throughput": [THROUGHPUT],

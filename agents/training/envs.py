@@ -1,7 +1,9 @@
 """The envs of a training run: the training VecEnv, the evaluation VecEnv, env ids and names.
 
-``vec="native"`` on the 1 ms env (``damper_env.ENV_ID``) gives its batched physics adapter
-``SB3VecEnv``; any other env id, or ``vec="dummy"``, SB3's ``make_vec_env`` of single envs.
+``vec="native"`` gives the env's batched physics adapter: ``SB3VecEnv`` for the 1 ms env
+(``damper_env.ENV_ID``), ``SB3CycleVecEnv`` for the per-cycle env (``CYCLE_ENV_ID``, since
+issue 20; the same episodes, observations and rewards as the single envs, bit for bit);
+``vec="dummy"`` gives SB3's ``make_vec_env`` of single envs.
 """
 
 from __future__ import annotations
@@ -33,8 +35,8 @@ def make_envs(n_envs: int, seed: int, env_kwargs: dict, vec: str, evaluation: bo
               env_id: str = DEFAULT_ENV_ID):
     """Training VecEnv and the monitor wrapper to put on it: ``(venv, VecMonitor)``.
 
-    ``vec="native"`` on the 1 ms env gives its batched physics adapter ``SB3VecEnv``;
-    ``vec="dummy"``, or any other env id, gives SB3's ``make_vec_env`` of single envs.
+    ``vec="native"`` gives the env's batched physics adapter (``SB3VecEnv``, ``SB3CycleVecEnv``);
+    ``vec="dummy"`` gives SB3's ``make_vec_env`` of single envs.
     The evaluation env (native) replays the same episodes at every evaluation, so that the
     learning curve compares like with like.
     """
@@ -42,10 +44,11 @@ def make_envs(n_envs: int, seed: int, env_kwargs: dict, vec: str, evaluation: bo
 
     import damper_env  # noqa: F401  (registers the env)
 
-    if vec == "native" and env_id == ENV_ID:  # the env that SB3VecEnv implements
-        from damper_env.envs.vector import SB3VecEnv
+    if vec == "native" and env_id in (ENV_ID, CYCLE_ENV_ID):  # the envs with a batched adapter
+        from damper_env.envs import SB3CycleVecEnv, SB3VecEnv
 
-        return SB3VecEnv(num_envs=n_envs, seed=seed, reseed_on_reset=evaluation, **env_kwargs), VecMonitor
+        adapter = SB3VecEnv if env_id == ENV_ID else SB3CycleVecEnv
+        return adapter(num_envs=n_envs, seed=seed, reseed_on_reset=evaluation, **env_kwargs), VecMonitor
     from stable_baselines3.common.env_util import make_vec_env
 
     venv = make_vec_env(env_id, n_envs=n_envs, seed=seed, env_kwargs=env_kwargs)
