@@ -469,7 +469,7 @@ def training_split() -> str:
               "total": "total"}
     rows = [[labels[k], f"{t['seconds'][k]:.1f} s", f"{t['ms_per_decision'][k]:.2f} ms",
              "" if k == "total" else f"{100 * t['share_of_total'][k]:.0f} %"] for k in labels]
-    return table([f"{t['decisions']} decisions of the default run, profiled", "time", "per decision", "share"], rows)
+    return table([f"{t['decisions']} decisions of the default run (timers)", "time", "per decision", "share"], rows)
 
 
 TABLES = {

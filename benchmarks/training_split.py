@@ -5,51 +5,67 @@ settled starts and evaluations, from a profiled short run of the default configu
 
 ``python train.py --algo sac``'s configuration (``agents/hyperparams/sac.yml``: the per-cycle
 env across the envelope, SAC, one torch thread), trained for ``--decisions`` decisions under
-``cProfile`` in this process (its own log folder in a temporary directory), with one
+timers in this process (its own log folder in a temporary directory), with one
 evaluation every half of the run (the default run evaluates every 3000 of its 60k
-decisions). Reported, in seconds and per decision, from the profile's cumulative times:
+decisions). Each part below is wrapped in a wall-clock timer (a profiler would slow the
+Python-heavy learner far more than the compiled physics); reported, in seconds and per
+decision:
 
 * ``updates``: SAC's gradient steps (``SAC.train``);
 * ``env_physics``: the compiled cycles of the training env (``CycleBatch.physics``), the
   rest of its decision (``CycleBatch.play`` minus the physics) as ``env_python``;
-* ``model_builds``: the exact step matrices of each new context (``physics.model._build``);
+* ``model_builds``: the exact step matrices of each new context (``physics.model._build_matrices``);
 * ``settled_starts``: the 2 s passive warm-ups at the resets (``envs.sim._settled_start``);
-* ``evaluations``: ``EvalCallback``'s episodes (their physics included), and the total.
-
-The profiler slows Python-heavy parts more than compiled ones: read the split as a ratio.
+* ``evaluations``: ``EvalCallback``'s episodes (their physics included; their model builds
+  and settled starts are counted there and in those parts too),
+* ``total``: setup and learning, of which the rest is SB3's loop (actions, replay buffer,
+  callbacks) and the setup (the run's checks, the passive reference return).
 """
 
 from __future__ import annotations
 
 import argparse
-import cProfile
 import json
 import os
-import pstats
 import tempfile
 import time
 from pathlib import Path
 
 OUT = Path(__file__).with_name("results_training_split.json")
 
-#: (key, file suffix, function name) of each part in the profile
-PARTS = (
-    ("updates", "stable_baselines3/sac/sac.py", "train"),
-    ("env_play", "damper_env/envs/cycle_batch.py", "play"),
-    ("env_physics", "damper_env/envs/cycle_batch.py", "physics"),
-    ("model_builds", "damper_env/physics/model.py", "_build"),
-    ("settled_starts", "damper_env/envs/sim.py", "_settled_start"),
-    ("evaluations", "stable_baselines3/common/callbacks.py", "_on_step"),
-)
+class _Timer:
+    """Wraps ``owner.name`` so that every call adds its wall time to ``self.seconds``."""
+
+    def __init__(self, owner, name: str):
+        self.seconds, self.calls = 0.0, 0
+        self.owner, self.name, self.inner = owner, name, getattr(owner, name)
+        timer = self
+
+        def timed(*args, **kwargs):
+            t0 = time.perf_counter()
+            try:
+                return timer.inner(*args, **kwargs)
+            finally:
+                timer.seconds += time.perf_counter() - t0
+                timer.calls += 1
+
+        setattr(owner, name, timed)
+
+    def restore(self):
+        setattr(self.owner, self.name, self.inner)
 
 
-def cumulative(stats: pstats.Stats, suffix: str, name: str) -> float:
-    """The largest cumulative time of a function ``name`` in a file ending with ``suffix``."""
-    best = 0.0
-    for (file, _, func), (_, _, _, ct, _) in stats.stats.items():
-        if func == name and file.replace(os.sep, "/").endswith(suffix):
-            best = max(best, ct)
-    return best
+def _timers() -> dict:
+    from stable_baselines3 import SAC
+    from stable_baselines3.common.callbacks import EvalCallback
+
+    from damper_env.envs import sim
+    from damper_env.envs.cycle_batch import CycleBatch
+    from damper_env.physics import model
+
+    return {"updates": _Timer(SAC, "train"), "env_play": _Timer(CycleBatch, "play"),
+            "env_physics": _Timer(CycleBatch, "physics"), "model_builds": _Timer(model, "_build_matrices"),
+            "settled_starts": _Timer(sim, "_settled_start"), "evaluations": _Timer(EvalCallback, "_on_step")}
 
 
 def main(argv=None):
@@ -64,14 +80,16 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as tmp:
         run = TrainingRun("sac", 0, total_timesteps=args.decisions, n_envs=args.n_envs, log_dir=Path(tmp),
                           eval_freq=args.decisions // 2, progress=False)
-        prof = cProfile.Profile()
+        timers = _timers()
         t0 = time.perf_counter()
-        prof.enable()
-        run.setup().learn()
-        prof.disable()
+        try:
+            run.setup().learn()
+        finally:
+            for t in timers.values():
+                t.restore()
         wall = time.perf_counter() - t0
-    stats = pstats.Stats(prof)
-    parts = {k: cumulative(stats, f, n) for k, f, n in PARTS}
+    parts = {k: t.seconds for k, t in timers.items()}
+    calls = {k: t.calls for k, t in timers.items()}
     parts["env_python"] = parts.pop("env_play") - parts["env_physics"]
     parts["total"] = wall
     res = {
@@ -80,10 +98,10 @@ def main(argv=None):
         "decisions": args.decisions, "n_envs": run.n_envs, "hyperparams": {k: run.hp.get(k) for k in
                                                                               ("learning_starts", "train_freq", "gradient_steps", "batch_size")},
         "seconds": parts,
+        "calls": calls,
         "ms_per_decision": {k: 1e3 * v / args.decisions for k, v in parts.items()},
         "share_of_total": {k: v / wall for k, v in parts.items() if k != "total"},
         "load_average_before_after": [load0, os.getloadavg()[0]],
-        "note": "profiled (cProfile): Python-heavy parts are slowed more than compiled ones",
     }
     for k, v in parts.items():
         print(f"{k:15s} {v:7.1f} s  {1e3 * v / args.decisions:6.2f} ms/decision  {v / wall:6.1%}")
