@@ -126,8 +126,7 @@ class DamperCycleVectorEnv(VectorEnv):
     # -------------------------------------------------------------------- steps
     def _actions(self, actions) -> np.ndarray:
         n, k = self.num_envs, self.batch.n_act
-        a = action_array(actions, n * k, ((n, k),) if k > 1 or n > 1 else ((n, k), (n,)),
-                         f"a finite real int/float array of shape ({n}, {k}); clipped to [-1, 1]")
+        a = action_array(actions, n * k, ((n, k),), f"a finite real int/float array of shape ({n}, {k}); clipped to [-1, 1]")
         return a.reshape(n, k)
 
     def step(self, actions):
