@@ -3,9 +3,6 @@
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
-
 import numba
 import numpy as np
 
@@ -16,13 +13,10 @@ from .actions import action_for_load, load_for_action
 from .config import OBS_BOUND, PLATFORM_REF, TIP_REF
 from .sim import OBS_LOAD, DamperSim
 
-__all__ = ["cycle_weights", "CycleClock", "play_schedule_reference", "sample_rows", "check_samples", "harmonic_features",
+__all__ = ["cycle_weights", "play_schedule_reference", "sample_rows", "check_samples", "harmonic_features",
            "FEATURE_BOUND", "N_FEATURES", "SAMPLE_FIELDS",
            "COL_TIME", "COL_TIPS", "COL_STRESS"]
 
-#: tolerance on the phase, in cycles, below which a 1 ms sample counts as past the wrap
-#: (absorbs the rounding of the warm-up's clock, about 1e-14 cycles)
-_WRAP_TOL = 1.0e-9
 #: bound of the tip and platform harmonic features: |a_h| <= 2 max|x - mean| <= 4 max|x|,
 #: with |x| / TIP_REF and |w_L - w_R| / PLATFORM_REF at most OBS_BOUND (else DivergenceError)
 FEATURE_BOUND = 4.0 * OBS_BOUND
@@ -58,27 +52,6 @@ def cycle_weights(times: np.ndarray, t_a: float, t_b: float) -> np.ndarray:
     w[:-1] += length * (2.0 - au - av) * 0.5
     w[1:] += length * (au + av) * 0.5
     return w
-
-
-@dataclass(frozen=True)
-class CycleClock:
-    """Where the cycles of an episode lie: decision j covers theta in [2 pi j, 2 pi (j + 1)),
-    theta = omega t + ``phase``, run by the 1 ms steps from the first sample at or past its
-    start to the first sample at or past its end (``SemiActiveDamperCycleEnv``, Cycle boundaries)."""
-
-    phase: float  # theta at the episode's t = 0, rad (about 1e-13)
-    frequency: float  # Hz
-    control_period: float  # s
-
-    def steps(self, j: int, k: int) -> int:
-        """1 ms steps that decision ``j`` runs when ``k`` steps have run since reset (at least 1)."""
-        end = math.ceil((j + 1 - self.phase / (2 * math.pi)) / (self.frequency * self.control_period) - _WRAP_TOL)
-        return max(1, end - k)
-
-    def window(self, j: int) -> tuple[float, float]:
-        """(t_a, t_b) s: the times theta wraps at the start and the end of decision ``j``."""
-        omega = 2.0 * math.pi * self.frequency
-        return (2.0 * math.pi * j - self.phase) / omega, (2.0 * math.pi * (j + 1) - self.phase) / omega
 
 
 def _schedule_buffers(a, n: int, root_cols, gain: float, max_load: float):

@@ -41,7 +41,7 @@ CONTROL_PERIOD = 1.0e-3
 #: features in its units are within +-LEVEL_TIP_BOUND (provably +-2)
 LEVEL_FLOOR, LEVEL_CEILING, LEVEL_TIP_BOUND = 1.0e-6, 20.0, 4.0
 #: tolerance on the phase, in cycles, below which a 1 ms sample counts as past the wrap
-#: (absorbs the rounding of the warm-up's clock, about 1e-14 cycles); as ``cycle.CycleClock``
+#: (absorbs the rounding of the warm-up's clock, about 1e-14 cycles)
 _WRAP_TOL = 1.0e-9
 #: the per-sample histories of a cycle in ``info``, in order
 HISTORY_KEYS = ("time_history", "tip_history", "root_stress_history", "radial_load_history",
@@ -113,6 +113,9 @@ class CycleBatch:
         self._feats = np.zeros((n, N_FEATURES))
         self._load = np.zeros(n)
         self._buf = None
+        # each env's passive load, the command's reference: the sim's own array with contexts
+        # (``set_context`` updates it in place), else the one value repeated
+        self._f_c = self.sim.f_c if np.ndim(self.sim.f_c) else np.full(n, self.sim.f_c)
 
     # -------------------------------------------------------------------- reset
     def begin(self, i: int, frequency: float, start: str, ctx: dict | None) -> None:
@@ -145,10 +148,18 @@ class CycleBatch:
     # ------------------------------------------------------------------- a cycle
     def steps_of(self, rows: np.ndarray) -> np.ndarray:
         """1 ms steps that the next decision of each env in ``rows`` runs (at least 1):
-        to the first sample at or past theta = 2 pi (cycle + 1) (``cycle.CycleClock.steps``)."""
+        to the first sample at or past theta = 2 pi (cycle + 1) (``SemiActiveDamperCycleEnv``,
+        Cycle boundaries)."""
         j, ph, f = self.cycle[rows], self.phase[rows], self.frequency[rows]
         end = np.ceil((j + 1 - ph / (2 * math.pi)) / (f * CONTROL_PERIOD) - _WRAP_TOL).astype(np.int64)
         return np.maximum(1, end - self.k[rows])
+
+    def window(self, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(t_a, t_b) s of each env in ``rows``: the times theta wraps at the start and the end of
+        its next decision."""
+        omega = 2.0 * math.pi * self.frequency[rows]
+        j, ph = self.cycle[rows], self.phase[rows]
+        return (2.0 * math.pi * j - ph) / omega, (2.0 * math.pi * (j + 1) - ph) / omega
 
     def play(self, actions: np.ndarray, rows: np.ndarray) -> None:
         """One decision of the envs ``rows``: play ``actions`` (len(rows), n_act), clipped, as
@@ -157,12 +168,9 @@ class CycleBatch:
         a = np.asarray(actions, float).reshape(rows.size, self.n_act)
         n_steps, meas, roots, obs_load, cmds = self.physics(a, rows)
         n = self.n_env
-        omega = 2.0 * math.pi * self.frequency[rows]
-        j = self.cycle[rows]
         t_a = np.zeros(n)
         t_b = np.zeros(n)
-        t_a[rows] = (2.0 * math.pi * j - self.phase[rows]) / omega
-        t_b[rows] = (2.0 * math.pi * (j + 1) - self.phase[rows]) / omega
+        t_a[rows], t_b[rows] = self.window(rows)
         samples = np.empty((n, meas.shape[1] + 2, len(SAMPLE_FIELDS)))
         self._first[rows] = self.n_carry[rows]
         bad = _cycle_features(meas, roots, n_steps, rows, _FEATURE_COLS, self.coef, t_a, t_b, self.carry,
@@ -201,7 +209,7 @@ class CycleBatch:
         p0[rows] = load_for_action(a[:, 0], max_load) * g
         cs[rows] = 0.5 * max_load * a[:, 1::2] * g[:, None]
         ss[rows] = 0.5 * max_load * a[:, 2::2] * g[:, None]
-        f_c = np.full(n, sim.f_c) if np.ndim(sim.f_c) == 0 else sim.f_c
+        f_c = self._f_c
         pos = np.full(n, -1, dtype=np.int64)
         pos[rows] = np.arange(rows.size)
         for model, statics, obs_map, idx in sim._groups():
@@ -227,12 +235,11 @@ class CycleBatch:
                                                               float(self.gain[0]))
         new = sample_rows(meas, roots, self.coef)
         check_samples(new)
-        j, ph, omega = int(self.cycle[0]), float(self.phase[0]), 2.0 * math.pi * float(self.frequency[0])
+        t_a, t_b = self.window(rows)
         nc = int(self.n_carry[0])
         samples = np.concatenate([self.carry[0, 2 - nc :], new])
         feats = np.zeros(N_FEATURES)
-        self.ms[0], self.mss[0] = harmonic_features(samples, (2.0 * math.pi * j - ph) / omega,
-                                                    (2.0 * math.pi * (j + 1) - ph) / omega, feats)
+        self.ms[0], self.mss[0] = harmonic_features(samples, float(t_a[0]), float(t_b[0]), feats)
         self._feats[0] = feats
         self._load[0] = obs_load.mean()
         self.carry[0] = samples[-2:]

@@ -6,24 +6,20 @@ from typing import Any
 
 import numpy as np
 from gymnasium import spaces
-from gymnasium.utils import seeding
-from gymnasium.vector import AutoresetMode, VectorEnv
-from gymnasium.vector.utils import batch_space
 
 from .. import CYCLE_MAX_EPISODE_STEPS
 from ..physics.params import check_real
 from .actions import action_array
-from .config import _reset_options, check_bool, draw_context, make_config
+from .config import check_bool, make_config
 from .cycle_batch import CONTROL_PERIOD, CycleBatch
 from .per_cycle import HARMONICS_ALLOWED, MIN_FREQUENCY, SemiActiveDamperCycleEnv, _allowed_values
-from .render import draw_frames
 from .sim import split_infos
-from .vector import _NO_LIMIT, SB3VecEnv, _seeds, check_max_episode_steps
+from .vector import _NO_LIMIT, BatchedVectorEnv, SB3VecEnv, _seeds
 
 __all__ = ["DamperCycleVectorEnv", "SB3CycleVecEnv"]
 
 
-class DamperCycleVectorEnv(VectorEnv):
+class DamperCycleVectorEnv(BatchedVectorEnv):
     """``num_envs`` copies of ``SemiActiveDamperCycleEnv``, each decision of all of them in one
     compiled call for the physics (per context model) and one for the features.
 
@@ -40,16 +36,10 @@ class DamperCycleVectorEnv(VectorEnv):
     (``SyncVectorEnv`` of single envs fails on them when the lengths differ).
     """
 
-    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": ["rgb_array"]}
-
     def __init__(self, num_envs: int = 1, max_episode_steps: int | None = CYCLE_MAX_EPISODE_STEPS,
                  render_mode: str | None = None, harmonics: int = 2, effort_weight: float = 0.0,
                  stress_weight: float = 0.0, level_normalized: bool = False, **kwargs: Any):
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"num_envs={num_envs!r} must be an integer >= 1")
-        max_episode_steps = check_max_episode_steps(max_episode_steps)
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode={render_mode!r} must be 'rgb_array' or None for the vector env")
+        checked = self._checked(num_envs, max_episode_steps, render_mode)
         if "control_period" in kwargs:
             raise TypeError("control_period is fixed at 1 ms in the per-cycle env; it is not an argument")
         harmonics = _allowed_values("harmonics", harmonics, HARMONICS_ALLOWED)
@@ -59,38 +49,19 @@ class DamperCycleVectorEnv(VectorEnv):
         self.cfg = make_config(control_period=CONTROL_PERIOD, **kwargs)
         if kwargs.get("excitation_frequency") is not None:
             check_real("excitation_frequency", kwargs["excitation_frequency"], MIN_FREQUENCY, None, low_open=False)
-        self.num_envs = int(num_envs)
-        self.max_episode_steps = max_episode_steps
-        self.render_mode = render_mode
-        self.batch = CycleBatch(self.cfg, self.num_envs, harmonics, effort_weight, stress_weight, level_normalized)
+        self.batch = CycleBatch(self.cfg, checked[0], harmonics, effort_weight, stress_weight, level_normalized)
         self.sim = self.batch.sim
         self.harmonics = harmonics
-        self.single_action_space = spaces.Box(-1.0, 1.0, shape=(self.batch.n_act,), dtype=np.float32)
-        self.single_observation_space = self.batch.space
-        self.action_space = batch_space(self.single_action_space, self.num_envs)
-        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self.frequency_band = self.cfg.frequency_band
-        self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
-        self._elapsed = np.zeros(self.num_envs, dtype=np.int64)
-        self._autoreset = np.zeros(self.num_envs, dtype=bool)
+        self._setup(*checked, spaces.Box(-1.0, 1.0, shape=(self.batch.n_act,), dtype=np.float32), self.batch.space)
         self._all = np.arange(self.num_envs)
-
-    @property
-    def model(self):
-        return self.sim.model
 
     # ------------------------------------------------------------------- resets
     def _begin(self, i: int, seed=None, options=None) -> None:
         """Sub-env ``i``'s reset draws (the single env's, in its order) and its new clock; its
         reset's cycle is played by the caller, with the others'."""
-        if seed is not None:
-            self._rngs[i], _ = seeding.np_random(seed)
-        rng = self._rngs[i]
-        freq, start = _reset_options(self.cfg, options, rng)
+        freq, start, _, ctx = self._draw(i, seed, options)  # the phase draw is unused here, as in the single env
         freq = check_real("excitation_frequency", freq, MIN_FREQUENCY, None, low_open=False)
-        rng.uniform(0.0, 2 * np.pi)  # the 1 ms env's phase draw, unused here (as in the single env)
-        self.batch.begin(i, freq, start, draw_context(self.cfg, options, rng))
-        self._elapsed[i] = 0
+        self.batch.begin(i, freq, start, ctx)
 
     def _play_resets(self, rows: np.ndarray) -> None:
         """The reset's cycle (the passive load) of the sub-envs ``rows``, with zero reward terms."""
@@ -155,11 +126,6 @@ class DamperCycleVectorEnv(VectorEnv):
 
     def observe(self) -> np.ndarray:
         return self.batch.obs.copy()
-
-    def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        return tuple(draw_frames(self.sim, range(self.num_envs)))
 
     # ------------------------------------------------------- the SB3 adapter's
     def sb3_step(self, actions, limits):

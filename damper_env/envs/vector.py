@@ -18,7 +18,7 @@ from .render import draw_frames
 from .semi_active import SemiActiveDamperEnv
 from .sim import DamperSim, obs_space, split_infos
 
-__all__ = ["DamperVectorEnv", "SB3VecEnv", "DEFAULT_MAX_EPISODE_STEPS"]
+__all__ = ["BatchedVectorEnv", "DamperVectorEnv", "SB3VecEnv", "DEFAULT_MAX_EPISODE_STEPS"]
 
 #: the registered episode length (``damper_env.MAX_EPISODE_STEPS``), the vector env's default
 DEFAULT_MAX_EPISODE_STEPS = MAX_EPISODE_STEPS
@@ -52,7 +52,55 @@ def _seeds(seed, n: int):
     return seeds
 
 
-class DamperVectorEnv(VectorEnv):
+class BatchedVectorEnv(VectorEnv):
+    """What the native vector envs share (``DamperVectorEnv``, ``DamperCycleVectorEnv``): the
+    checks of ``num_envs``, ``max_episode_steps`` and ``render_mode``, the batched spaces, one
+    RNG stream and step counter per sub-env, the reset draws and the frames."""
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": ["rgb_array"]}
+
+    @staticmethod
+    def _checked(num_envs, max_episode_steps, render_mode) -> tuple:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise ValueError(f"num_envs={num_envs!r} must be an integer >= 1")
+        max_episode_steps = check_max_episode_steps(max_episode_steps)
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode={render_mode!r} must be 'rgb_array' or None for the vector env")
+        return int(num_envs), max_episode_steps, render_mode
+
+    def _setup(self, num_envs: int, max_episode_steps, render_mode, single_action_space, single_observation_space):
+        """The shared state, once ``self.cfg`` and ``self.sim`` exist."""
+        self.num_envs, self.max_episode_steps, self.render_mode = num_envs, max_episode_steps, render_mode
+        self.single_action_space = single_action_space
+        self.single_observation_space = single_observation_space
+        self.action_space = batch_space(single_action_space, num_envs)
+        self.observation_space = batch_space(single_observation_space, num_envs)
+        self.frequency_band = self.cfg.frequency_band
+        self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
+        self._elapsed = np.zeros(num_envs, dtype=np.int64)
+        self._autoreset = np.zeros(num_envs, dtype=bool)
+
+    @property
+    def model(self):
+        return self.sim.model
+
+    def _draw(self, i: int, seed=None, options=None) -> tuple:
+        """Sub-env ``i``'s reset draws, in the single envs' order: (frequency, start, phase, context)."""
+        if seed is not None:
+            self._rngs[i], _ = seeding.np_random(seed)
+        rng = self._rngs[i]
+        freq, start = _reset_options(self.cfg, options, rng)
+        phase0 = float(rng.uniform(0.0, 2 * np.pi))
+        self._elapsed[i] = 0
+        return freq, start, phase0, draw_context(self.cfg, options, rng)
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        return tuple(draw_frames(self.sim, range(self.num_envs)))
+
+
+class DamperVectorEnv(BatchedVectorEnv):
     """``num_envs`` copies of ``SemiActiveDamperEnv`` stepped in one batched physics call.
 
     Equivalent to ``SyncVectorEnv`` of single envs with the same seeds (env ``i`` gets
@@ -61,46 +109,20 @@ class DamperVectorEnv(VectorEnv):
     keyword arguments as the single env plus ``num_envs`` and ``max_episode_steps``.
     """
 
-    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": ["rgb_array"]}
-
     def __init__(self, num_envs: int = 1, max_episode_steps: int | None = DEFAULT_MAX_EPISODE_STEPS,
                  render_mode: str | None = None, **kwargs: Any):
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"num_envs={num_envs!r} must be an integer >= 1")
-        max_episode_steps = check_max_episode_steps(max_episode_steps)
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode={render_mode!r} must be 'rgb_array' or None for the vector env")
+        checked = self._checked(num_envs, max_episode_steps, render_mode)
         self.cfg = make_config(**kwargs)
-        self.num_envs = int(num_envs)
-        self.max_episode_steps = max_episode_steps
-        self.render_mode = render_mode
-        self.sim = DamperSim(self.cfg, self.num_envs)
-        self.single_action_space = spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
-        self.single_observation_space = obs_space(self.cfg.privileged,
-                                                  self.cfg.contexts if self.cfg.observe_context else None)
-        self.action_space = batch_space(self.single_action_space, self.num_envs)
-        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self.frequency_band = self.cfg.frequency_band
-        self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
-        self._elapsed = np.zeros(self.num_envs, dtype=np.int64)
-        self._autoreset = np.zeros(self.num_envs, dtype=bool)
-
-    @property
-    def model(self):
-        return self.sim.model
+        self.sim = DamperSim(self.cfg, checked[0])
+        self._setup(*checked, spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32),
+                    obs_space(self.cfg.privileged, self.cfg.contexts if self.cfg.observe_context else None))
 
     def reset_index(self, i: int, seed=None, options=None):
         """Reset sub-env ``i`` (used by autoreset and by the SB3 adapter)."""
-        if seed is not None:
-            self._rngs[i], _ = seeding.np_random(seed)
-        rng = self._rngs[i]
-        freq, start = _reset_options(self.cfg, options, rng)
-        phase0 = float(rng.uniform(0.0, 2 * np.pi))
-        ctx = draw_context(self.cfg, options, rng)
+        freq, start, phase0, ctx = self._draw(i, seed, options)
         if ctx is not None:
             self.sim.set_context(i, ctx)
         self.sim.reset_index(i, freq, phase0, start)
-        self._elapsed[i] = 0
 
     def reset(self, *, seed=None, options=None):
         # Gymnasium's base class takes only an int; list seeds are handled per sub-env below
@@ -162,10 +184,6 @@ class DamperVectorEnv(VectorEnv):
         """Per-env info dicts of sub-envs just reset (zero tip measures and reward terms)."""
         return split_infos(self.sim.reset_infos(), self.num_envs)
 
-    def render(self):
-        if self.render_mode != "rgb_array":
-            return None
-        return tuple(draw_frames(self.sim, range(self.num_envs)))
 
 
 try:  # the SB3 adapter is optional at import time
