@@ -58,8 +58,8 @@ from pathlib import Path
 from agents.evaluation.models import (  # light: no torch at import
     EvalError,
     agent_kwargs,
+    check_model,
     check_model_file,
-    check_spaces,
     common_physics,
     find_models,
     load_model,
@@ -152,13 +152,9 @@ def model_paths(args) -> list[Path]:
 
 
 def load_models(paths, configs) -> list[tuple]:
-    """(path, model, algo, config, VecNormalize or None) of each model, its spaces checked."""
-    loaded = []
-    for path, cfg in zip(paths, configs):
-        model, algo, cfg, norm = load_model(path, cfg)
-        check_spaces(path, model, cfg.get("env_kwargs") or {}, cfg.get("env_id"))
-        loaded.append((path, model, algo, cfg, norm))
-    return loaded
+    """(path, algo, config) of each model, its file and spaces checked (``check_model``; the
+    models themselves are built where they run)."""
+    return [(path, cfg["algo"], check_model(path, cfg)) for path, cfg in zip(paths, configs)]
 
 
 def eval_settings(args):
@@ -214,12 +210,11 @@ def evaluate_contexts(args, t0: float) -> dict:
 
     torch.set_num_threads(1)
     loaded = load_models(paths, configs)
-    physics = common_physics(cli_kwargs, [(path, cfg) for path, _, _, cfg, _ in loaded])
+    physics = common_physics(cli_kwargs, [(path, cfg) for path, _, cfg in loaded])
     points = load_contexts(args.contexts, physics)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    plan = plan_context_designs(points, physics, eval_settings(args), [(path, algo, cfg) for path, _, algo, cfg, _
-                                                                        in loaded], untrained=not args.no_untrained)
+    plan = plan_context_designs(points, physics, eval_settings(args), loaded, untrained=not args.no_untrained)
     print(f"{len(points)} contexts, fixed design {plan.fixed_mass:.4g} kg (HBM minimax); {len(plan.tasks)} "
           f"time-domain runs")
     results = run_designs(plan.tasks, args.workers, args.ray_address)
@@ -252,11 +247,11 @@ def evaluate(args) -> dict:
 
     torch.set_num_threads(1)
     loaded = load_models(paths, configs)
-    physics = common_physics(cli_kwargs, [(path, cfg) for path, _, _, cfg, _ in loaded])
+    physics = common_physics(cli_kwargs, [(path, cfg) for path, _, cfg in loaded])
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     settings = eval_settings(args)
-    plan = plan_designs(physics, settings, [(path, algo, cfg) for path, _, algo, cfg, _ in loaded],
+    plan = plan_designs(physics, settings, loaded,
                         untrained=not args.no_untrained, scheduled_synchronous=not args.no_scheduled_synchronous,
                         screen=not (args.no_screen or settings.quick), optimal_schedule=not settings.quick,
                         workers=args.workers)

@@ -11,22 +11,70 @@ from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["sb3_policy", "ConstantPolicy", "constant_policy"]
+__all__ = ["sb3_policy", "SB3Policy", "ConstantPolicy", "constant_policy"]
 
 
 def sb3_policy(model, obs_normalizer=None) -> Callable[[np.ndarray], np.ndarray]:
-    """``policy(obs_batch) -> actions`` of a trained SB3 model, deterministic.
+    """``policy(obs_batch) -> actions`` of a trained SB3 model, deterministic: bit for bit
+    ``model.predict(obs, deterministic=True)[0]``, without its per-call costs (``SB3Policy``).
 
     ``obs_normalizer``: the training run's ``VecNormalize`` (from its ``vecnormalize.pkl``),
     whose frozen statistics normalise the observations as in training; None for raw ones.
     """
+    return SB3Policy(model, obs_normalizer)
 
-    def policy(obs):
-        if obs_normalizer is not None:
-            obs = obs_normalizer.normalize_obs(obs)
-        return model.predict(obs, deterministic=True)[0]
 
-    return policy
+class SB3Policy:
+    """A trained SB3 model's deterministic action on a batch of observations.
+
+    ``model.predict`` sets every torch module's training mode and, for SAC, builds a
+    ``torch.distributions.Normal`` (with its argument checks) at every call, only to take
+    its mode: at the 1 ms env's 3000 decisions per evaluated design that was twice the
+    time of the network itself. This sets the evaluation mode only when it is not set
+    and, for a SAC actor, takes the mode directly: ``tanh(mean)``, what the mode of its
+    squashed Gaussian returns (and that of its gSDE distribution, whose tanh bijector is
+    then applied to the mean; without the bijector, the mean). Other policies call their
+    own ``_predict``. The unscaling or clipping of the action is ``predict``'s.
+    ``tests/agents/test_policies.py`` checks it equal to ``predict`` bit for bit.
+    """
+
+    def __init__(self, model, obs_normalizer=None):
+        from stable_baselines3.sac.policies import SACPolicy
+
+        self.policy = model.policy
+        self.obs_normalizer = obs_normalizer
+        self._sac = isinstance(self.policy, SACPolicy)
+        if self._sac:
+            actor = self.policy.actor
+            self._tanh = not actor.use_sde or actor.action_dist.bijector is not None
+
+    def _mode(self, obs):
+        if self._sac:
+            import torch as th
+
+            mean, _, _ = self.policy.actor.get_action_dist_params(obs)
+            return th.tanh(mean) if self._tanh else mean
+        return self.policy._predict(obs, deterministic=True)
+
+    def __call__(self, obs):
+        import torch as th
+        from gymnasium import spaces
+
+        if self.obs_normalizer is not None:
+            obs = self.obs_normalizer.normalize_obs(obs)
+        p = self.policy
+        if p.training:
+            p.set_training_mode(False)
+        obs_t, vectorized = p.obs_to_tensor(obs)
+        with th.no_grad():
+            actions = self._mode(obs_t)
+        actions = actions.cpu().numpy().reshape((-1, *p.action_space.shape))
+        if isinstance(p.action_space, spaces.Box):
+            if p.squash_output:
+                actions = p.unscale_action(actions)
+            else:
+                actions = np.clip(actions, p.action_space.low, p.action_space.high)
+        return actions if vectorized else actions.squeeze(axis=0)
 
 
 class ConstantPolicy:

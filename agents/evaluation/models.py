@@ -17,7 +17,7 @@ from damper_env import CYCLE_ENV_ID, ENV_ID, ENV_IDS
 from ..training.hyperparams import ALGOS, algo_class
 
 __all__ = ["ALGOS", "PHYSICS_KEYS", "PROTOCOL_KEYS", "EvalError", "find_models", "physics_kwargs", "agent_kwargs",
-           "physics_identity", "resolve_model_path", "check_model_file", "load_model", "env_class", "check_spaces",
+           "physics_identity", "resolve_model_path", "check_model_file", "check_model", "load_model", "env_class", "check_spaces",
            "untrained_sac", "evaluate_model", "run_design", "common_physics", "load_run_config"]
 
 #: env arguments that set the physics (and actuator) the baselines must share with the agents;
@@ -167,6 +167,43 @@ def load_model(path: Path, cfg: dict | None = None):
             norm = pickle.load(fh)  # noqa: S301  trusted files only (README)
         norm.training = False
     return model, algo, cfg, norm
+
+
+def check_model(path: Path, cfg: dict | None = None) -> dict:
+    """The driver's checks of a model file before anything long runs, without building the
+    model (``load_model`` does that on the workers): its saved data and weights load, its
+    policy class is one of its algorithm's, its vecnormalize.pkl (if any) loads, and its
+    spaces are those of its run's env. Returns the run's config; raises EvalError."""
+    from types import SimpleNamespace
+
+    from stable_baselines3.common.save_util import load_from_zip_file
+
+    path = resolve_model_path(Path(path))
+    cfg = cfg if cfg is not None else check_model_file(path)
+    algo = cfg["algo"]
+    try:
+        data, _, _ = load_from_zip_file(str(path), device="cpu", print_system_info=False)
+    except Exception as err:  # noqa: BLE001  a corrupt or foreign zip: report it in one line
+        raise EvalError(f"--models: {path} does not load as a {algo.upper()} model: {type(err).__name__}: {err}") from None
+    policies = tuple(set(algo_class(algo).policy_aliases.values()))
+    pc = data.get("policy_class")
+    if not (isinstance(pc, type) and issubclass(pc, policies)):
+        raise EvalError(f"--models: {path} does not load as a {algo.upper()} model: its policy is "
+                        f"{getattr(pc, '__name__', pc)!r}, not one of {sorted(c.__name__ for c in policies)}")
+    vn_path = _run_dir(path) / "vecnormalize.pkl"
+    if vn_path.exists():
+        import pickle
+
+        try:
+            with open(vn_path, "rb") as fh:
+                pickle.load(fh)  # noqa: S301  trusted files only (README)
+        except Exception as err:  # noqa: BLE001
+            raise EvalError(f"--models: {vn_path} does not load: {type(err).__name__}: {err}") from None
+    spaces = SimpleNamespace(observation_space=data.get("observation_space"), action_space=data.get("action_space"))
+    if spaces.observation_space is None or spaces.action_space is None:
+        raise EvalError(f"--models: {path} does not load as a {algo.upper()} model: its saved data lack its spaces")
+    check_spaces(path, spaces, cfg.get("env_kwargs") or {}, cfg.get("env_id"))
+    return cfg
 
 
 def env_class(env_id: str | None):
