@@ -87,6 +87,27 @@ def test_observation_space_mismatch_is_refused(tmp_path, run_dir):
         evaluate.main(["--models", str(run), "--out", str(tmp_path / "out")])
 
 
+def test_model_of_another_algorithm_is_refused_before_the_baselines(tmp_path, run_dir):
+    run = tmp_path / "td3"
+    shutil.copytree(run_dir, run)
+    _edit_config(run, algo="td3")  # a SAC model whose run claims TD3
+    with pytest.raises(SystemExit, match=r"does not load as a TD3 model: its policy is 'SACPolicy'"):
+        evaluate.main(["--models", str(run), "--out", str(tmp_path / "out")])
+
+
+def test_corrupt_weights_are_refused_before_the_baselines(tmp_path, run_dir):
+    import zipfile
+
+    run = tmp_path / "bad_weights"
+    shutil.copytree(run_dir, run)
+    src = run_dir / "model.zip"
+    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(run / "model.zip", "w") as zout:
+        for item in zin.namelist():
+            zout.writestr(item, b"not torch" if item == "policy.pth" else zin.read(item))
+    with pytest.raises(SystemExit, match=r"does not load as a SAC model"):
+        evaluate.main(["--models", str(run), "--out", str(tmp_path / "out")])
+
+
 def test_models_of_different_physics_are_refused_together(tmp_path, run_dir):
     other = tmp_path / "other"
     shutil.copytree(run_dir, other)
