@@ -22,7 +22,11 @@ march (``--no-screen`` marches every candidate). The ``optimal_periodic_schedule
 an oracle: at each frequency the (mean, 1x, 2x) load schedule found by optimisation over
 HBM solutions (``agents/optimal_schedules.json``, built by ``python -m
 agents.schedule_oracle``), played open loop in ``SemiActiveDamperCycle-v0`` and marched in
-time like every other row.
+time like every other row. The ``optimal_schedule_table`` row is not an oracle: a lookup
+table of the same search at frequencies disjoint from the grid
+(``agents/lookup_schedules.json``, ``python -m agents.schedule_oracle --lookup``), played at
+the frequency each observation reports, interpolated linearly
+(``agents.policies.ScheduleTablePolicy``).
 
 Every model is evaluated in the physics it was trained in (its run's env_kwargs), and the
 baselines are computed in that same physics; models trained in different physics are

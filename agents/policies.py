@@ -7,11 +7,12 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
 
-__all__ = ["sb3_policy", "SB3Policy", "ConstantPolicy", "constant_policy"]
+__all__ = ["sb3_policy", "SB3Policy", "ScheduleTablePolicy", "ConstantPolicy", "constant_policy"]
 
 
 def sb3_policy(model, obs_normalizer=None) -> Callable[[np.ndarray], np.ndarray]:
@@ -89,6 +90,56 @@ class ConstantPolicy:
     def predict(self, obs, state=None, episode_start=None, deterministic=True):
         """SB3's interface: ``(actions, state)``."""
         return self(obs), None
+
+
+class ScheduleTablePolicy:
+    """A lookup-table controller of ``SemiActiveDamperCycle-v0``: at each decision, the load
+    schedule of a table ``{frequency Hz: {"mean", "cos", "sin"}}`` (N) at the excitation
+    frequency that the observation reports, each coefficient interpolated linearly between
+    the two nearest table frequencies and held at the end values outside them, played as
+    the action ``env.action_for_schedule`` gives. It is open loop in the vibration (it reads
+    the frequency only, as a gain schedule indexed by a tachometer would) and it knows
+    nothing of the context.
+
+    ``env``: a per-cycle env (single or vector) of the physics the table was built in: its
+    observation's frequency entry (``i_freq``, scaled to [-1, 1] over ``frequency_band``),
+    its harmonics and its action scaling.
+    """
+
+    def __init__(self, table: dict, env):
+        if not isinstance(table, dict) or not table:
+            raise ValueError(f"table must be a non-empty dict {{frequency Hz: schedule}}, got {table!r:.80}")
+        batch = env.batch
+        self.i_freq = batch.i_freq
+        self.band = tuple(float(x) for x in env.cfg.frequency_band)
+        self.n_act = batch.n_act
+        h = (self.n_act - 1) // 2
+        freqs = sorted(table)
+        for f in freqs:
+            if not (isinstance(f, (int, float)) and math.isfinite(f) and f > 0):
+                raise ValueError(f"table frequency {f!r} must be a positive finite number of Hz")
+            sched = table[f]
+            if not isinstance(sched, dict) or set(sched) - {"mean", "cos", "sin"} or "mean" not in sched:
+                raise ValueError(f"table[{f}] = {sched!r} must be a dict with 'mean' and optional 'cos', 'sin' (N)")
+            if max(len(sched.get("cos", ())), len(sched.get("sin", ()))) > h:
+                raise ValueError(f"table[{f}] has harmonics beyond the env's harmonics={h}")
+        self.frequencies = np.array(freqs, float)
+        # the actions at the table's frequencies: the action is affine in the schedule, so
+        # interpolating actions is interpolating the schedules' coefficients
+        one = batch.action_for_schedule
+        self.actions = np.array([one(table[f]["mean"], table[f].get("cos", ()), table[f].get("sin", ()))
+                                 for f in freqs], float)
+
+    def frequency(self, obs) -> np.ndarray:
+        """The excitation frequency (Hz) of each row of ``obs``, undoing the observation's scaling."""
+        lo, hi = self.band
+        x = np.asarray(obs, float).reshape(-1, np.shape(obs)[-1])[:, self.i_freq]
+        return 0.5 * (x * (hi - lo) + hi + lo)
+
+    def __call__(self, obs) -> np.ndarray:
+        f = self.frequency(obs)
+        a = np.stack([np.interp(f, self.frequencies, self.actions[:, j]) for j in range(self.n_act)], axis=1)
+        return a.astype(np.float32)
 
 
 def constant_policy(action) -> ConstantPolicy:

@@ -319,12 +319,16 @@ def oracle_gap() -> str:
             ("scheduled_synchronous", "scheduled synchronous (oracle: the law's best candidate per frequency)"),
             ("optimal_periodic_schedule", "**optimal periodic schedule** (oracle: mean, 1×, 2× per frequency by HBM, "
                                           "marched in time)"),
+            ("optimal_schedule_table", "lookup table (the same search at 30 other frequencies, interpolated in the "
+                                       "observed frequency)"),
             ("sac", "SAC, per-cycle env, the nominal-only run: IQM of 10 seeds"),
             ("untrained_sac", "its untrained networks: IQM")]
     opt = c["optimal_periodic_schedule"]["vs_passive_optimum_pct"]
     rows = []
     for name, label in spec:
-        r = c[name]
+        r = c.get(name)
+        if r is None:  # a row the committed evaluation does not have
+            continue
         change = r.get("vs_passive_optimum_pct_iqm", r["vs_passive_optimum_pct"])
         rows.append([label.format(mass=c["passive_optimum"].get("damper_mass_kg", 0.0)),
                      mm(r["band_peak_tip_amplitude_m"]), pct(change), num(r["band_peak_root_stress_pa"] / 1e6, 1),

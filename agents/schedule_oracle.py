@@ -3,6 +3,7 @@ each frequency of the evaluation grid, found by HBM (``damper_env.hbm.oracle``).
 
     python -m agents.schedule_oracle                 # the default physics, 2 processes
     python -m agents.schedule_oracle --workers 1 --out /tmp/table.json
+    python -m agents.schedule_oracle --lookup        # the lookup-table controller's table
 
 The search is too slow for every ``evaluate.py`` (15-150 s of HBM solves per frequency),
 so it is run once per physics, as the classical laws are tuned once (``agents.tuning``),
@@ -28,9 +29,15 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["TABLE_PATH", "hbm_arguments", "load_table", "table_path_for", "build_table", "main"]
+__all__ = ["TABLE_PATH", "LOOKUP_PATH", "LOOKUP_FREQUENCIES", "hbm_arguments", "load_table", "table_path_for", "build_table", "main"]
 
 TABLE_PATH = Path(__file__).with_name("optimal_schedules.json")
+#: the same search at frequencies disjoint from the evaluation grid: the table of the
+#: lookup-table controller (``agents.policies.ScheduleTablePolicy``, the optimal_schedule_table row)
+LOOKUP_PATH = Path(__file__).with_name("lookup_schedules.json")
+#: its frequencies (Hz): between the evaluation grid's, 0.1 Hz apart through the resonance
+LOOKUP_FREQUENCIES = (21.75, 22.1, 22.3, 22.5, 22.7, 22.85, *(round(22.95 + 0.1 * i, 2) for i in range(17)), 24.7,
+                      24.9, 25.3, 26.1, 27.3, 28.5, 29.25)
 #: frequencies (Hz) within which every default start is used, beyond only three
 FULL_SEARCH = (22.0, 25.0)
 
@@ -173,9 +180,18 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=str(TABLE_PATH), help="where to write the table (default: %(default)s)")
     ap.add_argument("--workers", type=int, default=2, choices=(1, 2), help="processes (default: %(default)s)")
     ap.add_argument("--frequencies", type=float, nargs="+", default=None, help="Hz (default: the evaluation grid)")
+    ap.add_argument("--lookup", action="store_true",
+                    help=f"the lookup-table controller's table: LOOKUP_FREQUENCIES, written to {LOOKUP_PATH.name} "
+                         "unless --out is given")
     ap.add_argument("--resume", action="store_true",
                     help="keep the frequencies an interrupted run saved (its .part files next to --out)")
     args = ap.parse_args(argv)
+    if args.lookup:
+        if args.frequencies is not None:
+            ap.error("--lookup takes its own frequencies (LOOKUP_FREQUENCIES); drop --frequencies")
+        args.frequencies = list(LOOKUP_FREQUENCIES)
+        if args.out == str(TABLE_PATH):
+            args.out = str(LOOKUP_PATH)
     t = build_table({}, args.frequencies, args.workers, args.out, args.resume)
     print(f"wrote {args.out}: {len(t['rows'])} frequencies in {t['wall_time_s']} s")
     return 0

@@ -18,7 +18,7 @@ from ..training.hyperparams import ALGOS, algo_class
 
 __all__ = ["ALGOS", "PHYSICS_KEYS", "PROTOCOL_KEYS", "EvalError", "find_models", "physics_kwargs", "agent_kwargs",
            "physics_identity", "resolve_model_path", "check_model_file", "check_model", "load_model", "env_class", "check_spaces",
-           "untrained_sac", "evaluate_model", "run_design", "common_physics", "load_run_config"]
+           "untrained_sac", "evaluate_model", "evaluate_lookup_table", "run_design", "common_physics", "load_run_config"]
 
 #: env arguments that set the physics (and actuator) the baselines must share with the agents;
 #: the others (frequency draw, start, observation extras, feedforward) shape training only
@@ -295,7 +295,10 @@ def run_design(kind: str, **kw):
         return run_screen(kw.pop("screen"), **kw)
     if kind == "schedule_table":
         return evaluate_schedule_table(**kw)
-    raise ValueError(f"kind={kind!r} must be 'passive', 'controller', 'model', 'screen' or 'schedule_table'")
+    if kind == "lookup_table":
+        return evaluate_lookup_table(**kw)
+    raise ValueError(f"kind={kind!r} must be 'passive', 'controller', 'model', 'screen', 'schedule_table' or "
+                     "'lookup_table'")
 
 
 def evaluate_schedule_table(table: dict, freqs, in_band, settings, env_kwargs=None,
@@ -312,6 +315,27 @@ def evaluate_schedule_table(table: dict, freqs, in_band, settings, env_kwargs=No
     actions = np.array([env.action_for_schedule(s["mean"], s["cos"], s["sin"]) for s in scheds])
     fr = evaluate_cycle_policy(lambda obs: actions, freqs, in_band, settings, env_kwargs, name=name)
     fr.params = {"oracle": True, "env_id": CYCLE_ENV_ID, "schedule_per_frequency_N": scheds}
+    return fr
+
+
+def evaluate_lookup_table(table: dict, freqs, in_band, settings, env_kwargs=None, source: str | None = None,
+                          name: str = "optimal_schedule_table"):
+    """Frequency response of the lookup-table controller (``agents.policies.ScheduleTablePolicy``)
+    of ``table`` ({frequency Hz: schedule}, N) in ``SemiActiveDamperCycle-v0``: at each decision
+    the table's schedule at the observed frequency, interpolated linearly between its
+    frequencies. Not an oracle: it reads the frequency, as a tachometer would, and plays a
+    model-based table fitted elsewhere (``source``)."""
+    from damper_env.envs.per_cycle import SemiActiveDamperCycleEnv
+
+    from ..policies import ScheduleTablePolicy
+    from .rollouts import evaluate_cycle_policy
+
+    policy = ScheduleTablePolicy(table, SemiActiveDamperCycleEnv(**(env_kwargs or {})))
+    fr = evaluate_cycle_policy(policy, freqs, in_band, settings, env_kwargs, name=name)
+    fitted = [float(f) for f in policy.frequencies]
+    fr.params = {"oracle": False, "env_id": CYCLE_ENV_ID, "table": source, "fitted_frequencies_hz": fitted,
+                 "disjoint_from_grid": not set(fitted) & {float(f) for f in freqs},
+                 "interpolation": "linear in the observed frequency, held at the table's ends"}
     return fr
 
 

@@ -130,6 +130,9 @@ def plan_designs(physics: dict, settings: EvalSettings, models, untrained: bool 
         plan.schedule_table = _schedule_table(physics, freqs, report) if optimal_schedule else None
         if plan.schedule_table is not None:
             plan.tasks.append(("optimal:0", {"kind": "schedule_table", "table": plan.schedule_table, **baseline}))
+    lookup = _lookup_table(physics, freqs, report) if optimal_schedule else None
+    if lookup is not None:
+        plan.tasks.append(("lookup:0", {"kind": "lookup_table", **lookup, **baseline}))
     for m in masses:
         plan.tasks.append((f"passive:{m}", {"kind": "passive", "mass": float(m), **baseline}))
     if not plan.screened:
@@ -239,6 +242,26 @@ def _schedule_table(physics: dict, freqs, report) -> dict | None:
         report(f"warning: {path.name} lacks {missing} Hz; the optimal_periodic_schedule row is left out")
         return None
     return {float(f): table[float(f)] for f in freqs}
+
+
+def _lookup_table(physics: dict, freqs, report) -> dict | None:
+    """{"table", "source"} of the lookup-table controller's table in this physics
+    (``agents.schedule_oracle.LOOKUP_PATH``), or None (with a note) if there is none."""
+    from ..schedule_oracle import LOOKUP_PATH, load_table
+
+    if not LOOKUP_PATH.exists() or physics_identity(_table_physics(LOOKUP_PATH)) != physics_identity(physics):
+        report(f"no lookup table in this physics ({LOOKUP_PATH.name}); the optimal_schedule_table row is left out")
+        return None
+    table = load_table(LOOKUP_PATH)
+    if set(table) & {float(f) for f in freqs}:
+        report(f"note: {LOOKUP_PATH.name} was fitted at frequencies of this grid; its row is not a held-out test")
+    return {"table": table, "source": LOOKUP_PATH.name}
+
+
+def _table_physics(path) -> dict:
+    import json
+
+    return json.loads(path.read_text()).get("env_kwargs") or {}
 
 
 def split_stages(plan: Plan) -> tuple[list, list]:
@@ -367,6 +390,8 @@ def collect(plan: Plan, results: dict) -> Evaluated:
             "scheduled_synchronous", plan.sched)
     if "optimal:0" in results:
         laws["optimal_periodic_schedule"] = results["optimal:0"]
+    if "lookup:0" in results:
+        laws["optimal_schedule_table"] = results["lookup:0"]
     agent_frs = [results[label] for label, kw in plan.tasks if kw["kind"] == "model"]
     return Evaluated(best, sweep, oracle, laws, list(zip(plan.agent_groups, agent_frs)))
 

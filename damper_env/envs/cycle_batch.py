@@ -16,7 +16,7 @@ from gymnasium import spaces
 from ..physics import core
 from ..physics.fields import MEAS
 from ..physics.stress import STRESS_REF, root_dofs, root_stress_coefficients
-from .actions import load_for_action
+from .actions import action_for_load, load_for_action
 from .config import OBS_BOUND, PLATFORM_REF, TIP_REF, EnvConfig
 from .contexts import CONTEXT_NAMES
 from .cycle import (
@@ -138,6 +138,15 @@ class CycleBatch:
         self.gain[i] = 1.0  # the reset's cycle plays the passive load as it is
         self.carry[i, 1] = sample_rows(sim.meas[i : i + 1], sim.states[i : i + 1, self.root_cols], self.coef)[0]
         self.n_carry[i] = 1
+
+    def action_for_schedule(self, mean: float, cos=(), sin=()) -> np.ndarray:
+        """The action whose schedule is ``mean + sum_k cos[k-1] cos k theta + sin[k-1] sin k theta`` (N)."""
+        a = np.zeros(self.n_act)
+        a[0] = action_for_load(mean, self.sim.max_load)
+        for k, (c, s) in enumerate(zip(cos, sin), start=1):
+            a[2 * k - 1] = 2.0 * c / self.sim.max_load
+            a[2 * k] = 2.0 * s / self.sim.max_load
+        return a
 
     def passive_action(self, i: int = 0) -> np.ndarray:
         """The action that holds env ``i``'s passive (centrifugal minus gravity) load, zero harmonics."""

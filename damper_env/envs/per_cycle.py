@@ -12,7 +12,7 @@ from ..physics.stress import (  # root_stress*, STRESS_REF: moved to physics.str
     root_stress,
     root_stress_coefficients,
 )
-from .actions import action_array, action_for_load
+from .actions import action_array
 from .config import EnvConfig, _reset_options, check_bool, draw_context, make_config
 from .cycle import cycle_weights  # moved to cycle; re-exported for existing imports
 from .cycle_batch import CONTROL_PERIOD, LEVEL_CEILING, LEVEL_FLOOR, LEVEL_TIP_BOUND, CycleBatch  # noqa: F401
@@ -254,12 +254,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
 
     def action_for_schedule(self, mean: float, cos=(), sin=()) -> np.ndarray:
         """The action whose schedule is ``mean + sum_k cos[k-1] cos k theta + sin[k-1] sin k theta`` (N)."""
-        a = np.zeros(self.action_space.shape[0])
-        a[0] = action_for_load(mean, self.max_load)
-        for k, (c, s) in enumerate(zip(cos, sin), start=1):
-            a[2 * k - 1] = 2.0 * c / self.max_load
-            a[2 * k] = 2.0 * s / self.max_load
-        return a
+        return self.batch.action_for_schedule(mean, cos, sin)
 
     # ------------------------------------------------------------------------ reset
     def reset(self, *, seed: int | None = None, options: dict | None = None):
