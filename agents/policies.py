@@ -95,18 +95,33 @@ class ConstantPolicy:
 class ScheduleTablePolicy:
     """A lookup-table controller of ``SemiActiveDamperCycle-v0``: at each decision, the load
     schedule of a table ``{frequency Hz: {"mean", "cos", "sin"}}`` (N) at the excitation
-    frequency that the observation reports, each coefficient interpolated linearly between
-    the two nearest table frequencies and held at the end values outside them, played as
-    the action ``env.action_for_schedule`` gives. It is open loop in the vibration (it reads
-    the frequency only, as a gain schedule indexed by a tachometer would) and it knows
-    nothing of the context.
+    frequency that the observation reports, played as the action that
+    ``CycleBatch.action_for_schedule`` gives. It is open loop in the vibration (it reads the
+    frequency only, as a gain schedule indexed by a tachometer would) and knows nothing of
+    the context.
+
+    ``interpolation``:
+    - ``"nearest"`` (default): the schedule of the nearest table frequency (the lower one at
+      a tie);
+    - ``"linear"``: each coefficient interpolated linearly between the two nearest table
+      frequencies, held at the end values outside them.
+    The optimal schedules of neighbouring frequencies are often of different families (at the
+    committed table's 23.7 and 23.8 Hz the mean load is 14.7 and 10.0 kN, the 2x term 0.2 and
+    5.1 kN), and a blend of two local optima is neither of them. ``benchmarks/lookup_table.py``
+    measures both on the evaluation grid and on a second one.
 
     ``env``: a per-cycle env (single or vector) of the physics the table was built in: its
     observation's frequency entry (``i_freq``, scaled to [-1, 1] over ``frequency_band``),
-    its harmonics and its action scaling.
+    its harmonics and its action scaling. The actions are float64 (n, 1 + 2 harmonics):
+    the table's own values, not rounded to the action space's float32.
     """
 
-    def __init__(self, table: dict, env):
+    INTERPOLATIONS = ("nearest", "linear")
+
+    def __init__(self, table: dict, env, interpolation: str = "nearest"):
+        if interpolation not in self.INTERPOLATIONS:
+            raise ValueError(f"interpolation={interpolation!r} must be one of {list(self.INTERPOLATIONS)}")
+        self.interpolation = interpolation
         if not isinstance(table, dict) or not table:
             raise ValueError(f"table must be a non-empty dict {{frequency Hz: schedule}}, got {table!r:.80}")
         batch = env.batch
@@ -138,8 +153,12 @@ class ScheduleTablePolicy:
 
     def __call__(self, obs) -> np.ndarray:
         f = self.frequency(obs)
-        a = np.stack([np.interp(f, self.frequencies, self.actions[:, j]) for j in range(self.n_act)], axis=1)
-        return a.astype(np.float32)
+        if self.interpolation == "nearest":
+            fs = self.frequencies
+            j = np.clip(np.searchsorted(fs, f), 1, max(1, fs.size - 1))
+            lower = (f - fs[j - 1] <= fs[np.minimum(j, fs.size - 1)] - f) | (fs.size == 1)
+            return self.actions[np.where(lower, j - 1, j)]
+        return np.stack([np.interp(f, self.frequencies, self.actions[:, j]) for j in range(self.n_act)], axis=1)
 
 
 def constant_policy(action) -> ConstantPolicy:

@@ -319,23 +319,23 @@ def evaluate_schedule_table(table: dict, freqs, in_band, settings, env_kwargs=No
 
 
 def evaluate_lookup_table(table: dict, freqs, in_band, settings, env_kwargs=None, source: str | None = None,
-                          name: str = "optimal_schedule_table"):
+                          name: str = "optimal_schedule_table", interpolation: str = "nearest"):
     """Frequency response of the lookup-table controller (``agents.policies.ScheduleTablePolicy``)
     of ``table`` ({frequency Hz: schedule}, N) in ``SemiActiveDamperCycle-v0``: at each decision
-    the table's schedule at the observed frequency, interpolated linearly between its
-    frequencies. Not an oracle: it reads the frequency, as a tachometer would, and plays a
+    the table's schedule at the observed frequency (``interpolation``: that of the nearest
+    table frequency, or ``"linear"`` between the two nearest). Not an oracle: it reads the frequency, as a tachometer would, and plays a
     model-based table fitted elsewhere (``source``)."""
     from damper_env.envs.per_cycle import SemiActiveDamperCycleEnv
 
     from ..policies import ScheduleTablePolicy
     from .rollouts import evaluate_cycle_policy
 
-    policy = ScheduleTablePolicy(table, SemiActiveDamperCycleEnv(**(env_kwargs or {})))
+    policy = ScheduleTablePolicy(table, SemiActiveDamperCycleEnv(**(env_kwargs or {})), interpolation)
     fr = evaluate_cycle_policy(policy, freqs, in_band, settings, env_kwargs, name=name)
     fitted = [float(f) for f in policy.frequencies]
     fr.params = {"oracle": False, "env_id": CYCLE_ENV_ID, "table": source, "fitted_frequencies_hz": fitted,
                  "disjoint_from_grid": not set(fitted) & {float(f) for f in freqs},
-                 "interpolation": "linear in the observed frequency, held at the table's ends"}
+                 "interpolation": interpolation}
     return fr
 
 
