@@ -85,6 +85,7 @@ PHYSICS = "benchmarks/results_physics.json"
 ENV = "benchmarks/results_env.json"
 HBM = "benchmarks/results_hbm.json"
 SCREENED = "docs/results/screened/summary.json"
+LOOKUP = "benchmarks/results_lookup_table.json"
 SCREEN = "benchmarks/results_evaluate_screen.json"
 ENVELOPE = "docs/results/envelope/summary.json"
 ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
@@ -319,8 +320,8 @@ def oracle_gap() -> str:
             ("scheduled_synchronous", "scheduled synchronous (oracle: the law's best candidate per frequency)"),
             ("optimal_periodic_schedule", "**optimal periodic schedule** (oracle: mean, 1×, 2× per frequency by HBM, "
                                           "marched in time)"),
-            ("optimal_schedule_table", "lookup table (the same search at 30 other frequencies, interpolated in the "
-                                       "observed frequency)"),
+            ("optimal_schedule_table", "lookup table (the same search at 30 other frequencies; the nearest entry "
+                                       "to the observed frequency)"),
             ("sac", "SAC, per-cycle env, the nominal-only run: IQM of 10 seeds"),
             ("untrained_sac", "its untrained networks: IQM")]
     opt = c["optimal_periodic_schedule"]["vs_passive_optimum_pct"]
@@ -337,6 +338,22 @@ def oracle_gap() -> str:
     return table(["design", "band-peak tip (mm; seed mean for groups)", "vs passive optimum",
                   "root stress at the peak (MPa)", "actuator power at the peak (W)",
                   "points above the optimal schedule"], rows)
+
+
+def lookup_table() -> str:
+    d = load(LOOKUP)
+    labels = {"evaluation": "evaluation grid (48 frequencies, seed 12345)",
+              "second": "second grid (47 frequencies, 22.02–28.92 Hz, seed 777)"}
+    rows = []
+    for key, g in d["grids"].items():
+        for interp in ("nearest", "linear"):
+            r = g[interp]
+            above = r.get("points_above_the_oracle")
+            rows.append([labels[key], bold(interp, interp == "nearest"), mm(r["band_peak_m"]),
+                         f"{r['peak_frequency_hz']:.2f}", pct(r["vs_passive_reference_pct"]),
+                         num(r["band_peak_root_stress_pa"] / 1e6, 1), "–" if above is None else num(above, 1, True)])
+    return table(["grid", "table lookup", "band-peak tip (mm)", "at (Hz)", "vs passive optimum of the grid",
+                  "root stress at the peak (MPa)", "points above the optimal schedule"], rows)
 
 
 def _small_pct(x: float) -> str:
@@ -494,6 +511,7 @@ TABLES = {
     "env": env,
     "hbm": hbm,
     "oracle-gap": oracle_gap,
+    "lookup-table": lookup_table,
     "evaluate-screen": evaluate_screen,
 }
 
@@ -515,6 +533,7 @@ SOURCES = {
     "env": [ENV],
     "hbm": [HBM],
     "oracle-gap": [SCREENED],
+    "lookup-table": [LOOKUP],
     "evaluate-screen": [SCREEN],
 }
 
