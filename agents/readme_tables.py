@@ -363,8 +363,17 @@ def _small_pct(x: float) -> str:
 def evaluate_screen() -> str:
     b = load(SCREEN)
     big = b["largest_change_pct"]
-    rows = [["wall time of `evaluate.py` (2 workers)", f"{b['summary_wall_time_s']:.1f} s",
-             f"{b['reference_wall_time_s']:.1f} s"],
+    reps = b.get("repeats", {})
+
+    def median_of(key):
+        runs = reps.get(key, [])
+        return f" (median of {', '.join(f'{x:.1f}' for x in runs)} s)" if len(runs) > 1 else ""
+
+    rows = [["wall time of `evaluate.py` (2 workers)", f"{b['summary_wall_time_s']:.1f} s"
+             + median_of("summary_wall_time_s"), f"{b['reference_wall_time_s']:.1f} s"],
+            ["the same with the interpreter's start", f"{b['wall_time_s']:.1f} s" + median_of("wall_time_s"), ""],
+            ["task time (the sum over the tasks)", ", ".join(f"{x:.0f}" for x in reps.get("task_time_s", [])) + " s"
+             if reps else "–", ""],
             ["rows compared", str(b["rows_compared"]), ""],
             ["largest change of a band peak", f"{_small_pct(big['band_peak_tip_amplitude_m']['pct'])} "
              f"({big['band_peak_tip_amplitude_m']['row'] or '–'})", ""],

@@ -9,6 +9,7 @@ and, for the scheduled synchronous oracle, the frequencies at which the screen c
 another candidate than the exhaustive march. Writes ``benchmarks/results_evaluate_screen.json``.
 
     python benchmarks/evaluate_screen.py          # about 3 min on 2 cores
+    python benchmarks/evaluate_screen.py --repeat 3 --timing-models ...   # the README figure: the median of 3
 
 The reference also holds three 1 ms models (final, best checkpoint, untrained), which are
 not committed; ``--timing-models`` adds stand-ins of the same size (1 ms SAC runs of a
@@ -25,6 +26,8 @@ import subprocess
 import sys
 import tempfile
 import time
+
+import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 REFERENCE = ROOT / "docs" / "results" / "summary.json"
@@ -48,16 +51,27 @@ def chosen_candidates(summary: dict) -> list | None:
     return None if row is None else row.get("params", {}).get("best_params_per_frequency")
 
 
-def main(out_path=None, workers: int = 2, timing_models=()) -> dict:
+def _numbers(summary: dict) -> str:
+    return json.dumps({k: v for k, v in summary.items() if k not in ("wall_time_s", "task_wall_time_s")},
+                      sort_keys=True)
+
+
+def main(out_path=None, workers: int = 2, timing_models=(), repeat: int = 1) -> dict:
     models = sorted(glob.glob(str(ROOT / "docs" / "results" / "models" / "sac_seed*")))
     models += list(timing_models)
-    with tempfile.TemporaryDirectory() as tmp:
-        cmd = [sys.executable, str(ROOT / "evaluate.py"), "--models", *models, "--workers", str(workers),
-               "--no-plots", "--out", tmp]
-        t0 = time.perf_counter()
-        subprocess.run(cmd, check=True, cwd=ROOT)
-        wall = time.perf_counter() - t0
-        new = json.loads((pathlib.Path(tmp) / "summary.json").read_text())
+    runs = []
+    for _ in range(repeat):
+        with tempfile.TemporaryDirectory() as tmp:
+            cmd = [sys.executable, str(ROOT / "evaluate.py"), "--models", *models, "--workers", str(workers),
+                   "--no-plots", "--out", tmp]
+            t0 = time.perf_counter()
+            subprocess.run(cmd, check=True, cwd=ROOT)
+            runs.append((time.perf_counter() - t0, json.loads((pathlib.Path(tmp) / "summary.json").read_text())))
+    new = runs[0][1]
+    if any(_numbers(s) != _numbers(new) for _, s in runs[1:]):
+        raise SystemExit("the repeated evaluations differ in their numbers")
+    walls = sorted(w for w, _ in runs)
+    wall = walls[len(walls) // 2]
     ref = json.loads(REFERENCE.read_text())
     diffs = compare(new, ref)
     if timing_models:  # stand-ins for the reference's 1 ms models: timed, not compared
@@ -69,7 +83,12 @@ def main(out_path=None, workers: int = 2, timing_models=()) -> dict:
     out = {"command": " ".join(["python evaluate.py --models docs/results/models/sac_seed*", *timing_models,
                                 "--workers", str(workers), "--no-plots"]),
            "timing_models": list(timing_models),
-           "wall_time_s": round(wall, 1), "summary_wall_time_s": new["wall_time_s"],
+           "wall_time_s": round(wall, 1),
+           "summary_wall_time_s": float(np.median([s["wall_time_s"] for _, s in runs])),
+           "repeats": {"wall_time_s": [round(w, 1) for w, _ in runs],
+                       "summary_wall_time_s": [s["wall_time_s"] for _, s in runs],
+                       "task_time_s": [round(sum(s["task_wall_time_s"].values()), 1) for _, s in runs],
+                       "numbers_equal": True},
            "reference": str(REFERENCE.relative_to(ROOT)), "reference_wall_time_s": ref.get("wall_time_s"),
            "rows_compared": len(diffs), "largest_change_pct": {k: {"pct": v, "row": n} for k, (v, n) in worst.items()},
            "scheduled_synchronous_other_candidate_hz": other, "per_row_pct": diffs,
@@ -90,5 +109,9 @@ if __name__ == "__main__":
     ap.add_argument("--timing-models", nargs="*", default=[], metavar="ZIP",
                     help="more models, evaluated for the wall time only (their rows are not compared): e.g. "
                          "stand-ins for the reference's 1 ms models, which are not committed")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="run evaluate.py this many times and report the median times (the numbers must agree)")
     args = ap.parse_args()
-    main(args.out, args.workers, args.timing_models)
+    if args.repeat < 1:
+        ap.error(f"--repeat {args.repeat}: must be at least 1")
+    main(args.out, args.workers, args.timing_models, args.repeat)
