@@ -86,6 +86,7 @@ ENV = "benchmarks/results_env.json"
 HBM = "benchmarks/results_hbm.json"
 SCREENED = "docs/results/screened/summary.json"
 LOOKUP = "benchmarks/results_lookup_table.json"
+LOOKUP_CONTEXTS = "benchmarks/results_lookup_contexts.json"
 SCREEN = "benchmarks/results_evaluate_screen.json"
 ENVELOPE = "docs/results/envelope/summary.json"
 ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
@@ -356,6 +357,25 @@ def lookup_table() -> str:
                   "root stress at the peak (MPa)", "points above the optimal schedule"], rows)
 
 
+def lookup_contexts() -> str:
+    d = load(LOOKUP_CONTEXTS)
+    rows = []
+    for e in d["contexts"]:
+        c = e["context"]
+        rows.append([e["split"], f"{c['excitation_amplitude']:g} N/m, μ {c['friction_coefficient']:g}, "
+                     f"k {c['contact_stiffness'] / 1e8:g}e8", pct(e["nominal_table"]["vs_passive_optimum_pct"]),
+                     pct(e["scaled_table"]["vs_passive_optimum_pct"]), num(e["load_gain"], 2),
+                     pct(e["sac_iqm_vs_passive_optimum_pct"]), pct(e["synchronous_modulation_vs_passive_optimum_pct"])])
+    inter = [e for e in d["contexts"] if e["split"] == "interpolation"]
+    mean = lambda key: sum(key(e) for e in inter) / len(inter)  # noqa: E731
+    rows.append(["interpolation mean", "", pct(mean(lambda e: e["nominal_table"]["vs_passive_optimum_pct"])),
+                 pct(mean(lambda e: e["scaled_table"]["vs_passive_optimum_pct"])), "",
+                 pct(mean(lambda e: e["sac_iqm_vs_passive_optimum_pct"])),
+                 pct(mean(lambda e: e["synchronous_modulation_vs_passive_optimum_pct"]))])
+    return table(["split", "context", "nominal table", "scaled table", "its load gain", "SAC default, IQM",
+                  "synchronous law, nominal tuning"], rows)
+
+
 def _small_pct(x: float) -> str:
     return f"{x:.1g} %" if 0 < abs(x) < 0.005 else f"{num(x, 2)} %"
 
@@ -521,6 +541,7 @@ TABLES = {
     "hbm": hbm,
     "oracle-gap": oracle_gap,
     "lookup-table": lookup_table,
+    "lookup-contexts": lookup_contexts,
     "evaluate-screen": evaluate_screen,
 }
 
@@ -543,6 +564,7 @@ SOURCES = {
     "hbm": [HBM],
     "oracle-gap": [SCREENED],
     "lookup-table": [LOOKUP],
+    "lookup-contexts": [LOOKUP_CONTEXTS],
     "evaluate-screen": [SCREEN],
 }
 

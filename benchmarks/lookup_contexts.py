@@ -1,0 +1,87 @@
+"""The lookup-table controller across the operating envelope: the nominal table played at
+each context of ``--contexts envelope``, and the same table with its loads scaled to the
+context.
+
+    python benchmarks/lookup_contexts.py [--out benchmarks/results_lookup_contexts.json]   # about 1 min
+
+At each context of ``agents.evaluation.contexts.CONTEXT_GRID``, on its frequency grid
+(22.5-25 Hz) and protocol (3 s runs, the last 1 s, ``EvalSettings()``), in the per-cycle
+env with the context's single values:
+
+* ``nominal table``: ``agents/lookup_schedules.json`` (built at the nominal point) as it is:
+  what the table costs where the context is not the one it was built for;
+* ``scaled table``: every load of it (mean and harmonics) times (A / 120 N/m) (0.3 / mu), the
+  context's excitation level A and friction coefficient mu against the nominal ones. The
+  optimal passive load grows as excitation over mu (the envelope's reasoning), and with
+  gravity off the response is homogeneous in (load, excitation); this controller knows A
+  and mu, which the agents do not, and ignores the contact stiffness.
+
+Each band peak is given against that context's passive optimum (re-sized for it) and beside
+the default agents' IQM and the tuned synchronous law there, all read from
+``docs/results/envelope/summary.json`` (not recomputed).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+from agents.evaluation import EvalSettings
+from agents.evaluation.contexts import CONTEXT_GRID, context_frequency_grid
+from agents.evaluation.models import evaluate_lookup_table
+from agents.evaluation.protocol import scenario_for
+from agents.schedule_oracle import LOOKUP_PATH, load_table
+from damper_env.envs.contexts import nominal_context
+
+ROOT = Path(__file__).resolve().parents[1]
+ENVELOPE = ROOT / "docs" / "results" / "envelope" / "summary.json"
+
+
+def scaled(table: dict, gain: float) -> dict:
+    return {f: {"mean": s["mean"] * gain, "cos": [c * gain for c in s.get("cos", [])],
+                "sin": [x * gain for x in s.get("sin", [])]} for f, s in table.items()}
+
+
+def _same(a: dict, b: dict) -> bool:
+    return all(abs(a[k] - b[k]) <= 1e-9 * abs(b[k]) for k in b)
+
+
+def main(argv=None) -> dict:
+    ap = argparse.ArgumentParser(description=(__doc__ or "").strip().splitlines()[0])
+    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_lookup_contexts.json"))
+    args = ap.parse_args(argv)
+    t0 = time.time()
+    table = load_table(LOOKUP_PATH)
+    nominal = nominal_context(scenario_for({}))
+    f, b = context_frequency_grid()
+    committed = json.loads(ENVELOPE.read_text())["contexts"]
+    out = {"table": LOOKUP_PATH.name, "frequencies_hz": [float(x) for x in f], "contexts": []}
+    for ctx, split in CONTEXT_GRID:
+        c = next(e for e in committed if _same(e["context"], ctx))
+        rows = {r["name"]: r for r in c["rows"]}
+        ref = c["passive_optimum_band_peak_m"]
+        gain = (ctx["excitation_amplitude"] / nominal["excitation_amplitude"]) * (
+            nominal["friction_coefficient"] / ctx["friction_coefficient"])
+        entry = {"context": ctx, "split": split, "passive_optimum_kg": c["passive_optimum_kg"],
+                 "passive_optimum_band_peak_m": ref, "load_gain": gain,
+                 "sac_iqm_vs_passive_optimum_pct": c["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"],
+                 "synchronous_modulation_vs_passive_optimum_pct": rows["synchronous_modulation"][
+                     "vs_passive_optimum_pct"]}
+        for name, tab in (("nominal_table", table), ("scaled_table", scaled(table, gain))):
+            fr = evaluate_lookup_table(tab, f, b, EvalSettings(), {"contexts": ctx}, source=LOOKUP_PATH.name)
+            entry[name] = {"band_peak_m": fr.band_peak, "peak_frequency_hz": fr.peak_frequency,
+                           "vs_passive_optimum_pct": 100.0 * (fr.band_peak / ref - 1.0)}
+        out["contexts"].append(entry)
+        print(f"{split:13s} {ctx}: nominal table {entry['nominal_table']['vs_passive_optimum_pct']:+.1f} %, scaled "
+              f"{entry['scaled_table']['vs_passive_optimum_pct']:+.1f} %, SAC IQM "
+              f"{entry['sac_iqm_vs_passive_optimum_pct']:+.1f} %", flush=True)
+    out["wall_time_s"] = round(time.time() - t0, 1)
+    Path(args.out).write_text(json.dumps(out, indent=1))
+    print(f"wrote {args.out} in {out['wall_time_s']} s")
+    return out
+
+
+if __name__ == "__main__":
+    main()
