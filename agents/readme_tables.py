@@ -87,6 +87,7 @@ HBM = "benchmarks/results_hbm.json"
 SCREENED = "docs/results/screened/summary.json"
 LOOKUP = "benchmarks/results_lookup_table.json"
 LOOKUP_CONTEXTS = "benchmarks/results_lookup_contexts.json"
+CONTEXT_ORACLE = "benchmarks/results_context_oracle.json"
 SCREEN = "benchmarks/results_evaluate_screen.json"
 ENVELOPE = "docs/results/envelope/summary.json"
 ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
@@ -376,6 +377,21 @@ def lookup_contexts() -> str:
                   "synchronous law, nominal tuning"], rows)
 
 
+def context_oracle() -> str:
+    d = load(CONTEXT_ORACLE)
+    rows = []
+    for e in d["contexts"]:
+        c = e["context"]
+        rows.append([f"{c['excitation_amplitude']:g} N/m, μ {c['friction_coefficient']:g}, "
+                     f"k {c['contact_stiffness'] / 1e8:g}e8", f"{e['passive_optimum_kg']:.3g} kg",
+                     pct(e["context_aware_oracle_pct"]), pct(e["context_blind_table_pct"]), pct(e["sac_iqm_pct"]),
+                     num(e["sac_gap_to_the_oracle_points"], 1, True), num(e["not_knowing_the_context_points"], 1, True),
+                     num(e["learning_leaves_points"], 1, True)])
+    return table(["context", "its passive optimum", "optimal schedule for the context (oracle, in time)",
+                  "nominal table, blind to the context", "SAC default, IQM", "SAC's gap to the oracle (points)",
+                  "of which: not knowing the context", "of which: what learning leaves"], rows)
+
+
 def _small_pct(x: float) -> str:
     return f"{x:.1g} %" if 0 < abs(x) < 0.005 else f"{num(x, 2)} %"
 
@@ -542,6 +558,7 @@ TABLES = {
     "oracle-gap": oracle_gap,
     "lookup-table": lookup_table,
     "lookup-contexts": lookup_contexts,
+    "context-oracle": context_oracle,
     "evaluate-screen": evaluate_screen,
 }
 
@@ -565,6 +582,7 @@ SOURCES = {
     "oracle-gap": [SCREENED],
     "lookup-table": [LOOKUP],
     "lookup-contexts": [LOOKUP_CONTEXTS],
+    "context-oracle": [CONTEXT_ORACLE],
     "evaluate-screen": [SCREEN],
 }
 
