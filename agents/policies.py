@@ -40,9 +40,13 @@ class SB3Policy:
     """
 
     def __init__(self, model, obs_normalizer=None):
+        import torch
+        from gymnasium import spaces
         from stable_baselines3.sac.policies import SACPolicy
 
+        self._torch = torch
         self.policy = model.policy
+        self._box = isinstance(self.policy.action_space, spaces.Box)
         self.obs_normalizer = obs_normalizer
         self._sac = isinstance(self.policy, SACPolicy)
         if self._sac:
@@ -51,26 +55,21 @@ class SB3Policy:
 
     def _mode(self, obs):
         if self._sac:
-            import torch as th
-
             mean, _, _ = self.policy.actor.get_action_dist_params(obs)
-            return th.tanh(mean) if self._tanh else mean
+            return self._torch.tanh(mean) if self._tanh else mean
         return self.policy._predict(obs, deterministic=True)
 
     def __call__(self, obs):
-        import torch as th
-        from gymnasium import spaces
-
         if self.obs_normalizer is not None:
             obs = self.obs_normalizer.normalize_obs(obs)
         p = self.policy
         if p.training:
             p.set_training_mode(False)
         obs_t, vectorized = p.obs_to_tensor(obs)
-        with th.no_grad():
+        with self._torch.no_grad():
             actions = self._mode(obs_t)
         actions = actions.cpu().numpy().reshape((-1, *p.action_space.shape))
-        if isinstance(p.action_space, spaces.Box):
+        if self._box:
             if p.squash_output:
                 actions = p.unscale_action(actions)
             else:
@@ -153,11 +152,8 @@ class ScheduleTablePolicy:
 
     def __call__(self, obs) -> np.ndarray:
         f = self.frequency(obs)
-        if self.interpolation == "nearest":
-            fs = self.frequencies
-            j = np.clip(np.searchsorted(fs, f), 1, max(1, fs.size - 1))
-            lower = (f - fs[j - 1] <= fs[np.minimum(j, fs.size - 1)] - f) | (fs.size == 1)
-            return self.actions[np.where(lower, j - 1, j)]
+        if self.interpolation == "nearest":  # argmin takes the first, the lower frequency, at a tie
+            return self.actions[np.abs(f[:, None] - self.frequencies[None, :]).argmin(axis=1)]
         return np.stack([np.interp(f, self.frequencies, self.actions[:, j]) for j in range(self.n_act)], axis=1)
 
 

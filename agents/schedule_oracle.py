@@ -29,7 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["TABLE_PATH", "LOOKUP_PATH", "LOOKUP_FREQUENCIES", "hbm_arguments", "load_table", "table_path_for", "build_table", "main"]
+__all__ = ["TABLE_PATH", "LOOKUP_PATH", "LOOKUP_FREQUENCIES", "hbm_arguments", "load_table", "table_physics",
+           "table_path_for", "build_table", "main"]
 
 TABLE_PATH = Path(__file__).with_name("optimal_schedules.json")
 #: the same search at frequencies disjoint from the evaluation grid: the table of the
@@ -164,13 +165,18 @@ def load_table(path=TABLE_PATH) -> dict:
     return {float(r["frequency_hz"]): r["schedule_N"] for r in data["rows"]}
 
 
+def table_physics(path) -> dict:
+    """The env kwargs (physics) a table file was built in."""
+    return json.loads(Path(path).read_text()).get("env_kwargs") or {}
+
+
 def table_path_for(env_kwargs) -> Path | None:
     """The ``agents/optimal_schedules*.json`` built in the physics of ``env_kwargs``, or None."""
     from .evaluation.models import physics_identity
 
     want = physics_identity(env_kwargs or {})
     for p in sorted(TABLE_PATH.parent.glob("optimal_schedules*.json")):
-        if physics_identity(json.loads(p.read_text()).get("env_kwargs") or {}) == want:
+        if physics_identity(table_physics(p)) == want:
             return p
     return None
 

@@ -26,6 +26,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from agents.evaluation import EvalSettings
+from agents.evaluation.context_report import context_entry
 from agents.evaluation.contexts import context_frequency_grid
 from agents.evaluation.models import evaluate_lookup_table, evaluate_schedule_table
 from agents.schedule_oracle import LOOKUP_PATH, build_table, load_table
@@ -62,9 +63,6 @@ def build() -> None:
             print(f"{label}: {fu.result()} s")
 
 
-def _same(a: dict, b: dict) -> bool:
-    return all(abs(a[k] - b[k]) <= 1e-9 * abs(b[k]) for k in b)
-
 
 def _pct(x: float, ref: float) -> float:
     return 100.0 * (x / ref - 1.0)
@@ -78,7 +76,7 @@ def play(out_path: Path) -> dict:
     out = {"frequencies_hz": [float(x) for x in f], "contexts": []}
     for label, ctx in CONTEXTS:
         path = TABLES / f"{label}.json"
-        c = next(e for e in committed if _same(e["context"], ctx))
+        c = context_entry(committed, ctx)
         ref = c["passive_optimum_band_peak_m"]
         kw = {"contexts": ctx}
         aware = evaluate_schedule_table(load_table(path), f, b, EvalSettings(), kw)

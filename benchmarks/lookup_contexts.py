@@ -29,6 +29,7 @@ import time
 from pathlib import Path
 
 from agents.evaluation import EvalSettings
+from agents.evaluation.context_report import context_entry
 from agents.evaluation.contexts import CONTEXT_GRID, context_frequency_grid
 from agents.evaluation.models import evaluate_lookup_table
 from agents.evaluation.protocol import scenario_for
@@ -44,9 +45,6 @@ def scaled(table: dict, gain: float) -> dict:
                 "sin": [x * gain for x in s.get("sin", [])]} for f, s in table.items()}
 
 
-def _same(a: dict, b: dict) -> bool:
-    return all(abs(a[k] - b[k]) <= 1e-9 * abs(b[k]) for k in b)
-
 
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=(__doc__ or "").strip().splitlines()[0])
@@ -59,7 +57,7 @@ def main(argv=None) -> dict:
     committed = json.loads(ENVELOPE.read_text())["contexts"]
     out = {"table": LOOKUP_PATH.name, "frequencies_hz": [float(x) for x in f], "contexts": []}
     for ctx, split in CONTEXT_GRID:
-        c = next(e for e in committed if _same(e["context"], ctx))
+        c = context_entry(committed, ctx)
         rows = {r["name"]: r for r in c["rows"]}
         ref = c["passive_optimum_band_peak_m"]
         gain = (ctx["excitation_amplitude"] / nominal["excitation_amplitude"]) * (

@@ -18,7 +18,7 @@ import numpy as np
 from .baselines import combine_oracle
 from .report import BASELINE_ENV_ID, iqm_summary
 
-__all__ = ["collect_contexts", "context_rows", "envelope_summary", "context_summary", "write_context_summary",
+__all__ = ["collect_contexts", "context_entry", "context_rows", "envelope_summary", "context_summary", "write_context_summary",
            "context_plot", "context_table", "METHOD"]
 
 #: how each baseline is obtained (summary.json's ``method``)
@@ -34,6 +34,15 @@ METHOD = {
     "tuned_laws": "agents/tuned_laws.json (nominal tuning), 1 ms env, contexts fixed",
     "models": "each run's env_kwargs with contexts replaced by the context's single values, in the run's env",
 }
+
+
+def context_entry(entries, ctx: dict) -> dict:
+    """The entry of ``summary["contexts"]`` whose context has the values of ``ctx`` (each
+    within 1e-9 relative; names ``ctx`` does not give are not compared)."""
+    for e in entries:
+        if all(abs(e["context"][k] - v) <= 1e-9 * abs(v) for k, v in ctx.items()):
+            return e
+    raise KeyError(f"no context {ctx} in the summary")
 
 
 def collect_contexts(plan, results: dict) -> list[dict]:

@@ -17,8 +17,9 @@ from damper_env import CYCLE_ENV_ID, ENV_ID, ENV_IDS
 from ..training.hyperparams import ALGOS, algo_class
 
 __all__ = ["ALGOS", "PHYSICS_KEYS", "PROTOCOL_KEYS", "EvalError", "find_models", "physics_kwargs", "agent_kwargs",
-           "physics_identity", "resolve_model_path", "check_model_file", "check_model", "load_model", "env_class", "check_spaces",
-           "untrained_sac", "evaluate_model", "evaluate_lookup_table", "run_design", "common_physics", "load_run_config"]
+           "physics_identity", "resolve_model_path", "check_model_file", "check_model", "load_model", "env_class",
+           "check_spaces", "untrained_sac", "evaluate_model", "evaluate_lookup_table", "run_design", "common_physics",
+           "load_run_config"]
 
 #: env arguments that set the physics (and actuator) the baselines must share with the agents;
 #: the others (frequency draw, start, observation extras, feedforward) shape training only
@@ -323,8 +324,9 @@ def evaluate_lookup_table(table: dict, freqs, in_band, settings, env_kwargs=None
     """Frequency response of the lookup-table controller (``agents.policies.ScheduleTablePolicy``)
     of ``table`` ({frequency Hz: schedule}, N) in ``SemiActiveDamperCycle-v0``: at each decision
     the table's schedule at the observed frequency (``interpolation``: that of the nearest
-    table frequency, or ``"linear"`` between the two nearest). Not an oracle: it reads the frequency, as a tachometer would, and plays a
-    model-based table fitted elsewhere (``source``)."""
+    table frequency, or ``"linear"`` between the two nearest). Not an oracle: it reads the
+    frequency, as a tachometer would, and plays a model-based table fitted elsewhere
+    (``source``)."""
     from damper_env.envs.per_cycle import SemiActiveDamperCycleEnv
 
     from ..policies import ScheduleTablePolicy

@@ -247,21 +247,15 @@ def _schedule_table(physics: dict, freqs, report) -> dict | None:
 def _lookup_table(physics: dict, freqs, report) -> dict | None:
     """{"table", "source"} of the lookup-table controller's table in this physics
     (``agents.schedule_oracle.LOOKUP_PATH``), or None (with a note) if there is none."""
-    from ..schedule_oracle import LOOKUP_PATH, load_table
+    from ..schedule_oracle import LOOKUP_PATH, load_table, table_physics
 
-    if not LOOKUP_PATH.exists() or physics_identity(_table_physics(LOOKUP_PATH)) != physics_identity(physics):
+    if not LOOKUP_PATH.exists() or physics_identity(table_physics(LOOKUP_PATH)) != physics_identity(physics):
         report(f"no lookup table in this physics ({LOOKUP_PATH.name}); the optimal_schedule_table row is left out")
         return None
     table = load_table(LOOKUP_PATH)
     if set(table) & {float(f) for f in freqs}:
         report(f"note: {LOOKUP_PATH.name} was fitted at frequencies of this grid; its row is not a held-out test")
     return {"table": table, "source": LOOKUP_PATH.name}
-
-
-def _table_physics(path) -> dict:
-    import json
-
-    return json.loads(path.read_text()).get("env_kwargs") or {}
 
 
 def split_stages(plan: Plan) -> tuple[list, list]:

@@ -34,7 +34,7 @@ from damper_env.envs.per_cycle import (
     root_stress,
     root_stress_coefficients,
 )
-from damper_env.envs.vector import DamperVectorEnv, _seeds
+from damper_env.envs.vector import DamperVectorEnv
 from damper_env.physics.core import MEAS
 
 from ..controllers import Controller
@@ -58,10 +58,9 @@ def run_frequency_response(venv: DamperVectorEnv, freqs, policy, settings: EvalS
     """
     n = len(freqs)
     # the protocol: every sub-env reset with seed + i, then again at its frequency from the stream
-    # that first reset advanced; only the second reset's physics is run (the first one's draws
-    # are made, so that the streams, and every number, are those of ``venv.reset(seed=...)``)
-    for i, (s, f) in enumerate(zip(_seeds(settings.seed, n), freqs)):
-        venv._draw(i, s)
+    # that first reset advanced; only the second reset's physics is run
+    venv.draw_resets(settings.seed)
+    for i, f in enumerate(freqs):
         venv.reset_index(i, options={"excitation_frequency": float(f)})
     obs = venv.sim.observation()
     if policy is not None and hasattr(policy, "bind"):

@@ -94,6 +94,15 @@ class BatchedVectorEnv(VectorEnv):
         self._elapsed[i] = 0
         return freq, start, phase0, draw_context(self.cfg, options, rng)
 
+    def draw_resets(self, seed=None) -> None:
+        """The RNG side of ``reset(seed=seed)`` alone: each sub-env's stream seeded (``seed + i``)
+        and its reset draws made, its physics left as it is. For a caller that resets every
+        sub-env again (``reset_index``, e.g. at a frequency of its own) and wants the streams,
+        and so the numbers, of a full reset followed by those resets, without the first
+        reset's physics (its warm-ups)."""
+        for i, s in enumerate(_seeds(seed, self.num_envs)):
+            self._draw(i, s)
+
     def render(self):
         if self.render_mode != "rgb_array":
             return None

@@ -279,3 +279,24 @@ def test_sb3_learn_runs_on_the_adapter(algo):
     assert model.num_timesteps >= 200
     action, _ = model.predict(env.reset(), deterministic=True)
     assert action.shape == (3, 1) and np.all(np.abs(action) <= 1)
+
+
+def test_draw_resets_leaves_the_streams_of_a_full_reset():
+    """``draw_resets(seed)`` then a reset per sub-env at its own frequency is bit for bit
+    ``reset(seed=seed)`` then those resets (the evaluation's protocol, without the first
+    reset's physics)."""
+    from damper_env.envs.vector import DamperVectorEnv
+
+    freqs = (22.7, 23.6, 25.1)
+    full, light = DamperVectorEnv(3, max_episode_steps=None), DamperVectorEnv(3, max_episode_steps=None)
+    full.reset(seed=7)
+    light.draw_resets(7)
+    for env in (full, light):
+        for i, f in enumerate(freqs):
+            env.reset_index(i, options={"excitation_frequency": f})
+    np.testing.assert_array_equal(light.sim.states, full.sim.states)
+    np.testing.assert_array_equal(light.sim.exc, full.sim.exc)
+    for _ in range(5):
+        a = np.full((3, 1), 0.3)
+        np.testing.assert_array_equal(light.step(a)[0], full.step(a)[0])
+    assert [r.random() for r in light._rngs] == [r.random() for r in full._rngs]
