@@ -24,7 +24,7 @@ HBM solutions (``agents/optimal_schedules.json``, built by ``python -m
 agents.schedule_oracle``), played open loop in ``SemiActiveDamperCycle-v0`` and marched in
 time like every other row. The ``optimal_schedule_table`` row is not an oracle: a lookup
 table of the same search at frequencies disjoint from the grid
-(``agents/lookup_schedules.json``, ``python -m agents.schedule_oracle --lookup``), played at
+(``damper_env/envs/data/lookup_schedules.json``, ``python -m agents.schedule_oracle --lookup``), played at
 the frequency each observation reports, interpolated linearly
 (``agents.policies.ScheduleTablePolicy``).
 

@@ -29,13 +29,16 @@ from pathlib import Path
 
 import numpy as np
 
+from damper_env.envs.feedforward import LOOKUP_TABLE_PATH, load_schedule_table
+
 __all__ = ["TABLE_PATH", "LOOKUP_PATH", "LOOKUP_FREQUENCIES", "hbm_arguments", "load_table", "table_physics",
            "table_path_for", "build_table", "main"]
 
 TABLE_PATH = Path(__file__).with_name("optimal_schedules.json")
 #: the same search at frequencies disjoint from the evaluation grid: the table of the
 #: lookup-table controller (``agents.policies.ScheduleTablePolicy``, the optimal_schedule_table row)
-LOOKUP_PATH = Path(__file__).with_name("lookup_schedules.json")
+#: (in the env package: ``feedforward="lookup"`` of the per-cycle env plays it, ``damper_env.envs.feedforward``)
+LOOKUP_PATH = LOOKUP_TABLE_PATH
 #: its frequencies (Hz): between the evaluation grid's, 0.1 Hz apart through the resonance
 LOOKUP_FREQUENCIES = (21.75, 22.1, 22.3, 22.5, 22.7, 22.85, *(round(22.95 + 0.1 * i, 2) for i in range(17)), 24.7,
                       24.9, 25.3, 26.1, 27.3, 28.5, 29.25)
@@ -161,8 +164,7 @@ def build_table(env_kwargs=None, frequencies=None, workers: int = 2, out=TABLE_P
 
 def load_table(path=TABLE_PATH) -> dict:
     """{frequency Hz: schedule dict} of a table file."""
-    data = json.loads(Path(path).read_text())
-    return {float(r["frequency_hz"]): r["schedule_N"] for r in data["rows"]}
+    return load_schedule_table(path)
 
 
 def table_physics(path) -> dict:

@@ -8,7 +8,7 @@ At each context of ``agents.evaluation.contexts.CONTEXT_GRID``, on its frequency
 (22.5-25 Hz) and protocol (3 s runs, the last 1 s, ``EvalSettings()``), in the per-cycle
 env with the context's single values:
 
-* ``nominal table``: ``agents/lookup_schedules.json`` (built at the nominal point) as it is:
+* ``nominal table``: ``damper_env/envs/data/lookup_schedules.json`` (built at the nominal point) as it is:
   what the table costs where the context is not the one it was built for;
 * ``scaled table``: every load of it (mean and harmonics) times (A / 120 N/m) (0.3 / mu), the
   context's excitation level A and friction coefficient mu against the nominal ones. The

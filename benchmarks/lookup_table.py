@@ -3,7 +3,7 @@ second grid, with both interpolations.
 
     python benchmarks/lookup_table.py [--out benchmarks/results_lookup_table.json]   # about 1 min
 
-The table is ``agents/lookup_schedules.json`` (``python -m agents.schedule_oracle --lookup``:
+The table is ``damper_env/envs/data/lookup_schedules.json`` (``python -m agents.schedule_oracle --lookup``:
 the optimal_periodic_schedule oracle's search at 30 frequencies, none of them on either
 grid). ``agents.policies.ScheduleTablePolicy`` plays it at the frequency each observation
 reports, taking the nearest table entry (the default) or interpolating each coefficient

@@ -209,12 +209,22 @@ class TrainingRun:
                                     **{k: v for k, v in nkw.items() if k != "norm_reward"})
         self.venv, self.eval_env = venv, eval_env
         self.config = self._config()
-        self.config["passive_eval_return"] = passive_eval_return(self.env_id, self.env_kwargs, eval_env,
-                                                                 self.eval_episodes)
+        self.config["passive_eval_return"] = self._passive_eval_return(eval_env)
         self.model = build_model(self.algo, venv, seed, self.hp, device=self.device,
                                  tensorboard_log=str(run_dir / "tb"))
         self.stop = _stop_on_interrupt_callback()
         self.callbacks = self._callbacks()
+
+    def _passive_eval_return(self, eval_env) -> float:
+        """The passive damper's return on the evaluation episodes. With a ``feedforward`` the
+        action is a residual on a table, so the passive load is no constant action: it is
+        played in the same evaluation episodes of the env without the table."""
+        kwargs = self.env_kwargs
+        if kwargs.get("feedforward") is not None:
+            kwargs = {k: v for k, v in kwargs.items() if k != "feedforward"}
+            eval_env, _ = make_envs(2, self.seed + EVAL_SEED_OFFSET, kwargs, self.vec_env, evaluation=True,
+                                    env_id=self.env_id)
+        return passive_eval_return(self.env_id, kwargs, eval_env, self.eval_episodes)
 
     def _config(self) -> dict:
         return {

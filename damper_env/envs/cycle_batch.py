@@ -29,6 +29,7 @@ from .cycle import (
     play_schedule_reference,
     sample_rows,
 )
+from .feedforward import feedforward_table
 from .sim import OBS_FREQUENCY, OBS_LOAD, DamperSim, obs_space
 
 __all__ = ["CycleBatch", "cycle_obs_space", "CONTROL_PERIOD", "LEVEL_FLOOR", "LEVEL_CEILING", "LEVEL_TIP_BOUND",
@@ -83,7 +84,7 @@ class CycleBatch:
     model, then one for the features), and the arrays below hold each env's last cycle."""
 
     def __init__(self, cfg: EnvConfig, n_env: int, harmonics: int, effort_weight: float, stress_weight: float,
-                 level_normalized: bool):
+                 level_normalized: bool, feedforward=None):
         self.cfg = cfg
         self.n_env = n_env
         self.harmonics = harmonics
@@ -116,6 +117,8 @@ class CycleBatch:
         # each env's passive load, the command's reference: the sim's own array with contexts
         # (``set_context`` updates it in place), else the one value repeated
         self._f_c = self.sim.f_c if np.ndim(self.sim.f_c) else np.full(n, self.sim.f_c)
+        #: the ``feedforward`` table (``feedforward.FeedforwardTable``) or None
+        self.feedforward = feedforward_table(feedforward, harmonics, self.action_for_schedule)
 
     # -------------------------------------------------------------------- reset
     def begin(self, i: int, frequency: float, start: str, ctx: dict | None) -> None:
@@ -147,6 +150,15 @@ class CycleBatch:
             a[2 * k - 1] = 2.0 * c / self.sim.max_load
             a[2 * k] = 2.0 * s / self.sim.max_load
         return a
+
+    def agent_actions(self, a: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """The actions that the agent's actions ``a`` (len(rows), n_act) play: ``a`` clipped to
+        [-1, 1], or with a ``feedforward`` table, the table's action at each env's frequency plus
+        that, clipped again (``damper_env.envs.feedforward``)."""
+        a = np.clip(a, -1.0, 1.0)
+        if self.feedforward is None:
+            return a
+        return np.clip(self.feedforward(self.frequency[rows]) + a, -1.0, 1.0)
 
     def passive_action(self, i: int = 0) -> np.ndarray:
         """The action that holds env ``i``'s passive (centrifugal minus gravity) load, zero harmonics."""

@@ -38,7 +38,7 @@ class DamperCycleVectorEnv(BatchedVectorEnv):
 
     def __init__(self, num_envs: int = 1, max_episode_steps: int | None = CYCLE_MAX_EPISODE_STEPS,
                  render_mode: str | None = None, harmonics: int = 2, effort_weight: float = 0.0,
-                 stress_weight: float = 0.0, level_normalized: bool = False, **kwargs: Any):
+                 stress_weight: float = 0.0, level_normalized: bool = False, feedforward=None, **kwargs: Any):
         checked = self._checked(num_envs, max_episode_steps, render_mode)
         if "control_period" in kwargs:
             raise TypeError("control_period is fixed at 1 ms in the per-cycle env; it is not an argument")
@@ -49,7 +49,8 @@ class DamperCycleVectorEnv(BatchedVectorEnv):
         self.cfg = make_config(control_period=CONTROL_PERIOD, **kwargs)
         if kwargs.get("excitation_frequency") is not None:
             check_real("excitation_frequency", kwargs["excitation_frequency"], MIN_FREQUENCY, None, low_open=False)
-        self.batch = CycleBatch(self.cfg, checked[0], harmonics, effort_weight, stress_weight, level_normalized)
+        self.batch = CycleBatch(self.cfg, checked[0], harmonics, effort_weight, stress_weight, level_normalized,
+                                feedforward)
         self.sim = self.batch.sim
         self.harmonics = harmonics
         self._setup(*checked, spaces.Box(-1.0, 1.0, shape=(self.batch.n_act,), dtype=np.float32), self.batch.space)
@@ -101,10 +102,10 @@ class DamperCycleVectorEnv(BatchedVectorEnv):
         return a.reshape(n, k)
 
     def step(self, actions):
-        a = self._actions(actions)
         b = self.batch
         done = self._autoreset
         rows = self._all
+        a = b.agent_actions(self._actions(actions), rows)
         if done.any():  # Gymnasium's next-step autoreset: these sub-envs reset instead
             for i in np.flatnonzero(done):
                 self._begin(int(i))
@@ -130,7 +131,7 @@ class DamperCycleVectorEnv(BatchedVectorEnv):
     # ------------------------------------------------------- the SB3 adapter's
     def sb3_step(self, actions, limits):
         """Every sub-env one decision, for ``SB3VecEnv``: (reward, truncated, per-env infos)."""
-        self.batch.play(self._actions(actions), self._all)
+        self.batch.play(self.batch.agent_actions(self._actions(actions), self._all), self._all)
         self._elapsed += 1
         return self.rewards(), self._elapsed >= limits, self.sb3_infos()
 

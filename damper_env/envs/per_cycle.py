@@ -79,6 +79,13 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     or inf raise ``ValueError``. With ``actuation="passive"`` the action is accepted and
     ignored (the damper carries its own centrifugal load).
 
+    With ``feedforward`` (a table of load schedules by frequency, or ``"lookup"``: the
+    nominal point's ``optimal_periodic_schedule`` table at 30 frequencies, which the
+    ``optimal_schedule_table`` row plays) the action is a residual: each decision plays
+    ``clip(table action at the nearest table frequency + action, -1, 1)``, so the zero
+    action plays the table (``damper_env.envs.feedforward``). The observation's previous
+    action is the one played.
+
     ## Observation Space
     ``Box(low, high, (17,), float32)`` for H = 2 (``13 + 2 H`` in general). All harmonic
     features are over the last cycle [t_j, t_j+1] (theta from 2 pi j to 2 pi (j + 1)),
@@ -180,7 +187,9 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     ``warmup`` (s), ``resonance_fraction``, ``physics`` (dict of overrides), and its own
     ``harmonics`` (1, 2 or 3; default 2), ``effort_weight`` (>= 0, default 0),
     ``stress_weight`` (>= 0, default 0), ``level_normalized`` (a bool, default False; see
-    Observation Space), the 1 ms env's ``contexts``, ``observe_context`` and
+    Observation Space), ``feedforward`` (None, ``"lookup"`` or a dict {frequency Hz:
+    {"mean": N, "cos": [N, ...], "sin": [N, ...]}}; see Action Space), the 1 ms env's
+    ``contexts``, ``observe_context`` and
     ``reward_normalization`` (with ``"excitation"`` the vibration and stress terms are
     divided by (amplitude / nominal amplitude)^2),
     ``render_mode`` (``"rgb_array"``, ``"human"`` or None: one frame per decision, the
@@ -212,6 +221,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         effort_weight: float = 0.0,
         stress_weight: float = 0.0,
         level_normalized: bool = False,
+        feedforward=None,
         render_mode: str | None = None,
     ):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -231,7 +241,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
             check_real("excitation_frequency", excitation_frequency, MIN_FREQUENCY, None, low_open=False)
         self.render_mode = render_mode
         self.batch = CycleBatch(self.cfg, 1, self.harmonics, self.effort_weight, self.stress_weight,
-                                self.level_normalized)
+                                self.level_normalized, feedforward)
         self.sim = self.batch.sim
         self.frequency_band = self.cfg.frequency_band
         n_act = 1 + 2 * self.harmonics
@@ -277,7 +287,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         a = action_array(action, n, ((n,), (1, n)),
                          f"a finite real int/float array of {n} elements, shape ({n},) or (1, {n}); clipped to [-1, 1]")
         b = self.batch
-        b.play(a[None], _ROW0)
+        b.play(b.agent_actions(a[None], _ROW0), _ROW0)
         obs, info = self._observe()
         return obs, float(b.vibration[0] + b.effort[0] + b.stress[0]), False, False, info
 

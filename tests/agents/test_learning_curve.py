@@ -57,3 +57,18 @@ def test_run_records_passive_return_and_plots_the_learning_curve(tmp_path):
     assert (run / "learning_curve.png").stat().st_size > 0
     ev = np.load(run / "evaluations.npz")
     assert len(ev["timesteps"]) >= 2  # default eval_freq: a twentieth of the budget
+
+
+def test_passive_return_of_a_feedforward_run_is_the_passive_damper_s(tmp_path):
+    """With feedforward="lookup" the action is a residual on the table, so the run's reference is
+    played without the table: the passive damper's return by hand, on the same episodes."""
+    from agents.training.run import TrainingRun
+
+    kw = {"resonance_fraction": 0.5, "warmup": 0.2}
+    run = TrainingRun(algo="sac", seed=7, env_id=CYCLE, total_timesteps=64, log_dir=str(tmp_path),
+                      env_kwargs={**kw, "feedforward": "lookup"}, eval_episodes=2,
+                      hyperparams={"learning_starts": 32, "batch_size": 16}, progress=False).setup()
+    plain = {k: v for k, v in run.env_kwargs.items() if k != "feedforward"}  # the YAML's env_kwargs, merged
+    expected = _by_hand(CYCLE, plain, 7 + training.EVAL_SEED_OFFSET)
+    assert run.config["passive_eval_return"] == pytest.approx(expected, rel=1e-6)
+    assert run.config["env_kwargs"]["feedforward"] == "lookup"

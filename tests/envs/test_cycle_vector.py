@@ -46,6 +46,7 @@ def test_make_vec_gives_the_native_per_cycle_vector_env():
     {"level_normalized": True, "effort_weight": 0.2},
     {"actuation": "dissipative", "harmonics": 1},
     {"actuation": "passive"},
+    {"feedforward": "lookup", "contexts": "envelope"},
 ])
 def test_vector_env_equals_single_envs_bit_for_bit(kwargs):
     """Mixed frequencies (drawn per sub-env: cycles of 40-45 steps side by side), random
