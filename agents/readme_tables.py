@@ -95,6 +95,7 @@ THROUGHPUT = "benchmarks/results_contexts_throughput.json"
 CYCLE = "benchmarks/results_cycle.json"
 SPLIT = "benchmarks/results_training_split.json"
 PILOTS = "benchmarks/results_envelope_pilots.json"
+RESIDUAL = "benchmarks/results_residual_pilots.json"
 
 
 def rows_by_name(rel: str) -> dict:
@@ -392,6 +393,32 @@ def context_oracle() -> str:
                   "of which: not knowing the context", "of which: what learning leaves"], rows)
 
 
+def residual_pilots() -> str:
+    d = load(RESIDUAL)
+    lookup = load(LOOKUP)["grids"]["evaluation"]["nearest"]["vs_passive_reference_pct"]
+    rows = []
+    for r in d["runs"].values():
+        kind = "envelope" if "contexts" in r else "nominal"
+        if kind == "envelope":
+            nom = next(c for c in r["contexts"] if c["split"] == "nominal")
+            nominal = [pct(nom["vs_passive_optimum_pct"]), pct(nom["table_alone_pct"]), pct(nom["default_same_seed_pct"])]
+            inter = [x for x in r["contexts"] if x["split"] == "interpolation"]
+            table_mean = sum(x["table_alone_pct"] for x in inter) / len(inter)
+            interp = [pct(r["interpolation_mean_pct"]), pct(table_mean), pct(r["default_same_seed_interpolation_mean_pct"]),
+                      pct(r["interpolation_worst_pct"])]
+        else:
+            g = r["nominal_grid"]
+            nominal = [pct(g["vs_passive_optimum_pct"]), pct(lookup), pct(g["plain_run_pct"])]
+            interp = ["–"] * 4
+        ret = r["returns"]
+        rows.append([f"{kind}, seed {r['seed']} ({r['timesteps'] // 1000}k decisions)", *nominal, *interp,
+                     " / ".join(num(ret[k], 1) for k in ("passive", "table", "model", "plain_run"))])
+    return table(["pilot", "nominal point: residual on the table", "the table alone", "plain SAC, same seed",
+                  "interpolation contexts, mean: residual", "the table alone", "plain SAC, same seed",
+                  "residual, worst context", "return on its 8 evaluation episodes: passive / table / residual / "
+                  "plain SAC"], rows)
+
+
 def _small_pct(x: float) -> str:
     return f"{x:.1g} %" if 0 < abs(x) < 0.005 else f"{num(x, 2)} %"
 
@@ -559,6 +586,7 @@ TABLES = {
     "lookup-table": lookup_table,
     "lookup-contexts": lookup_contexts,
     "context-oracle": context_oracle,
+    "residual-pilots": residual_pilots,
     "evaluate-screen": evaluate_screen,
 }
 
@@ -583,6 +611,7 @@ SOURCES = {
     "lookup-table": [LOOKUP],
     "lookup-contexts": [LOOKUP_CONTEXTS],
     "context-oracle": [CONTEXT_ORACLE],
+    "residual-pilots": [RESIDUAL, LOOKUP],
     "evaluate-screen": [SCREEN],
 }
 

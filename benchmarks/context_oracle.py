@@ -1,7 +1,8 @@
 """The optimal periodic schedule at contexts other than the nominal one (issue 23, item 1),
 and the default agents' gap to it split in two.
 
-    python benchmarks/context_oracle.py --build   # the HBM searches: about 20-40 min per context on one core
+    python benchmarks/context_oracle.py --build   # the HBM searches: about 20-40 min per context on one core,
+                                                  # those without a table, two at a time
     python benchmarks/context_oracle.py           # plays the stored tables in time (about 30 s)
 
 ``--build`` runs ``agents.schedule_oracle.build_table`` (the optimal_periodic_schedule
@@ -27,19 +28,30 @@ from pathlib import Path
 
 from agents.evaluation import EvalSettings
 from agents.evaluation.context_report import context_entry
-from agents.evaluation.contexts import context_frequency_grid
+from agents.evaluation.contexts import CONTEXT_GRID, context_frequency_grid
 from agents.evaluation.models import evaluate_lookup_table, evaluate_schedule_table
 from agents.schedule_oracle import LOOKUP_PATH, build_table, load_table
 
 ROOT = Path(__file__).resolve().parents[1]
 TABLES = ROOT / "benchmarks" / "context_oracle"
 ENVELOPE = ROOT / "docs" / "results" / "envelope" / "summary.json"
-#: (label, context): where the context-blind table is worst inside the envelope, and the
-#: high-excitation edge where it does well
-CONTEXTS = (
-    ("a45_mu050_k1.4e8", {"excitation_amplitude": 45.0, "friction_coefficient": 0.5, "contact_stiffness": 1.4e8}),
-    ("a180_mu030_k1.0e8", {"excitation_amplitude": 180.0, "friction_coefficient": 0.3, "contact_stiffness": 1.0e8}),
-)
+
+
+def label_of(ctx: dict) -> str:
+    """The table file's name of a context: ``a45_mu050_k1.4e8``."""
+    return (f"a{ctx['excitation_amplitude']:g}_mu{round(100 * ctx['friction_coefficient']):03d}_"
+            f"k{ctx['contact_stiffness']:.1e}".replace("e+0", "e"))
+
+
+#: (label, context): the interpolation contexts of the envelope grid, in the order searched:
+#: first where the context-blind table is worst inside the envelope and the high-excitation
+#: edge where it does well, then the others, those where the agents lose to the passive
+#: optimum or to the blind table first. ``--build`` searches the contexts without a finished
+#: table, two at a time, and resumes an interrupted one from its part files.
+_ORDER = ((45.0, 0.5), (180.0, 0.3), (60.0, 0.3), (90.0, 0.55), (120.0, 0.45), (170.0, 0.27), (120.0, 0.3))
+CONTEXTS = tuple((label_of(c), c) for c in sorted(
+    (c for c, split in CONTEXT_GRID if split == "interpolation"),
+    key=lambda c: (_ORDER.index((c["excitation_amplitude"], c["friction_coefficient"])), c["contact_stiffness"])))
 
 
 def hbm_kwargs(ctx: dict) -> dict:
@@ -52,15 +64,18 @@ def hbm_kwargs(ctx: dict) -> dict:
 
 def _build(label: str, ctx: dict) -> float:
     f, _ = context_frequency_grid()
-    return build_table(hbm_kwargs(ctx), [float(x) for x in f], 1, TABLES / f"{label}.json")["wall_time_s"]
+    out = TABLES / f"{label}.json"
+    resume = any(TABLES.glob(f"{label}.json.*part*"))
+    return build_table(hbm_kwargs(ctx), [float(x) for x in f], 1, out, resume=resume)["wall_time_s"]
 
 
-def build() -> None:
+def build(workers: int = 2) -> None:
     TABLES.mkdir(exist_ok=True)
-    with ProcessPoolExecutor(len(CONTEXTS)) as pool:
-        futs = {label: pool.submit(_build, label, ctx) for label, ctx in CONTEXTS}
+    todo = [(label, ctx) for label, ctx in CONTEXTS if not (TABLES / f"{label}.json").exists()]
+    with ProcessPoolExecutor(max(1, min(workers, len(todo)))) as pool:
+        futs = {label: pool.submit(_build, label, ctx) for label, ctx in todo}
         for label, fu in futs.items():
-            print(f"{label}: {fu.result()} s")
+            print(f"{label}: {fu.result()} s", flush=True)
 
 
 
@@ -76,6 +91,9 @@ def play(out_path: Path) -> dict:
     out = {"frequencies_hz": [float(x) for x in f], "contexts": []}
     for label, ctx in CONTEXTS:
         path = TABLES / f"{label}.json"
+        if not path.exists():
+            print(f"{label}: no table yet (python benchmarks/context_oracle.py --build)")
+            continue
         c = context_entry(committed, ctx)
         ref = c["passive_optimum_band_peak_m"]
         kw = {"contexts": ctx}
@@ -102,10 +120,11 @@ def play(out_path: Path) -> dict:
 def main(argv=None):
     ap = argparse.ArgumentParser(description=(__doc__ or "").strip().splitlines()[0])
     ap.add_argument("--build", action="store_true", help="run the HBM searches (long) instead of playing the tables")
+    ap.add_argument("--workers", type=int, default=2, help="contexts searched at once, one process each")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_context_oracle.json"))
     args = ap.parse_args(argv)
     if args.build:
-        build()
+        build(args.workers)
     else:
         play(Path(args.out))
 
