@@ -84,13 +84,14 @@ class CycleBatch:
     model, then one for the features), and the arrays below hold each env's last cycle."""
 
     def __init__(self, cfg: EnvConfig, n_env: int, harmonics: int, effort_weight: float, stress_weight: float,
-                 level_normalized: bool, feedforward=None):
+                 level_normalized: bool, feedforward=None, reward_blades: str = "sum"):
         self.cfg = cfg
         self.n_env = n_env
         self.harmonics = harmonics
         self.effort_weight = effort_weight
         self.stress_weight = stress_weight
         self.level_normalized = level_normalized
+        self.reward_blades = reward_blades  # checked by the envs (REWARD_BLADES)
         self.sim = DamperSim(cfg, n_env)
         self.space, self.i_load, self.i_freq = cycle_obs_space(cfg, harmonics, level_normalized)
         self.n_act = 1 + 2 * harmonics
@@ -276,6 +277,9 @@ class CycleBatch:
     def _rewards(self, a: np.ndarray, rows: np.ndarray) -> None:
         """The reward terms of the cycle just played by ``rows`` (``SemiActiveDamperCycleEnv``, Rewards)."""
         ms, mss = self.ms[rows], self.mss[rows]
+        if self.reward_blades == "max":  # the larger blade, twice: a symmetric response scores as with "sum"
+            ms = np.repeat(ms.max(axis=1, keepdims=True), 2, axis=1)
+            mss = np.repeat(mss.max(axis=1, keepdims=True), 2, axis=1)
         vib = -(ms[:, 0] + ms[:, 1]) / TIP_REF**2
         eff = -self.effort_weight * np.sum((a - self.prev[rows]) ** 2, axis=1) if self.effort_weight \
             else np.zeros(rows.size)

@@ -12,7 +12,13 @@ from ..physics.params import check_real
 from .actions import action_array
 from .config import check_bool, make_config
 from .cycle_batch import CONTROL_PERIOD, CycleBatch
-from .per_cycle import HARMONICS_ALLOWED, MIN_FREQUENCY, SemiActiveDamperCycleEnv, _allowed_values
+from .per_cycle import (
+    HARMONICS_ALLOWED,
+    MIN_FREQUENCY,
+    SemiActiveDamperCycleEnv,
+    _allowed_values,
+    check_reward_blades,
+)
 from .sim import split_infos
 from .vector import _NO_LIMIT, BatchedVectorEnv, SB3VecEnv, _seeds
 
@@ -38,7 +44,8 @@ class DamperCycleVectorEnv(BatchedVectorEnv):
 
     def __init__(self, num_envs: int = 1, max_episode_steps: int | None = CYCLE_MAX_EPISODE_STEPS,
                  render_mode: str | None = None, harmonics: int = 2, effort_weight: float = 0.0,
-                 stress_weight: float = 0.0, level_normalized: bool = False, feedforward=None, **kwargs: Any):
+                 stress_weight: float = 0.0, level_normalized: bool = False, feedforward=None, reward_blades: str = "sum",
+                 **kwargs: Any):
         checked = self._checked(num_envs, max_episode_steps, render_mode)
         if "control_period" in kwargs:
             raise TypeError("control_period is fixed at 1 ms in the per-cycle env; it is not an argument")
@@ -46,11 +53,12 @@ class DamperCycleVectorEnv(BatchedVectorEnv):
         effort_weight = check_real("effort_weight", effort_weight, 0.0, None, low_open=False)
         stress_weight = check_real("stress_weight", stress_weight, 0.0, None, low_open=False)
         level_normalized = check_bool("level_normalized", level_normalized)
+        reward_blades = check_reward_blades(reward_blades)
         self.cfg = make_config(control_period=CONTROL_PERIOD, **kwargs)
         if kwargs.get("excitation_frequency") is not None:
             check_real("excitation_frequency", kwargs["excitation_frequency"], MIN_FREQUENCY, None, low_open=False)
         self.batch = CycleBatch(self.cfg, checked[0], harmonics, effort_weight, stress_weight, level_normalized,
-                                feedforward)
+                                feedforward, reward_blades)
         self.sim = self.batch.sim
         self.harmonics = harmonics
         self._setup(*checked, spaces.Box(-1.0, 1.0, shape=(self.batch.n_act,), dtype=np.float32), self.batch.space)

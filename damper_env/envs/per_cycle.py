@@ -26,12 +26,22 @@ __all__ = [
     "cycle_weights",
     "CONTROL_PERIOD",
     "HARMONICS_ALLOWED",
+    "REWARD_BLADES",
 ]
 
 #: accepted values of ``harmonics`` (number of load harmonics the action sets)
 HARMONICS_ALLOWED = (1, 2, 3)
+#: accepted values of ``reward_blades``: how the two blades' mean squares enter the reward
+REWARD_BLADES = ("sum", "max")
 #: lowest accepted excitation frequency, Hz: a decision spans at most 1000 control periods (1 s)
 MIN_FREQUENCY = 1.0
+
+def check_reward_blades(value) -> str:
+    """``reward_blades`` checked: one of ``REWARD_BLADES``."""
+    if not isinstance(value, str) or value not in REWARD_BLADES:
+        raise ValueError(f"reward_blades={value!r} must be one of {list(REWARD_BLADES)}")
+    return value
+
 
 def _allowed_values(name: str, value, allowed) -> int:
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value not in allowed:
@@ -140,7 +150,11 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     root stress (``root_stress``) about its cycle mean and ``STRESS_REF`` = 20 MPa (about
     the root stress of a 2 mm tip amplitude in the first bending pair), so w_s = 1 weighs
     the root as much as the tips. The terms are in ``info`` (``reward_vibration``,
-    ``reward_effort``, ``reward_stress``).
+    ``reward_effort``, ``reward_stress``). With ``reward_blades="max"`` the tip and stress
+    terms count the larger blade twice, ``-2 max(ms_L, ms_R) / TIP_REF^2`` (the same for the
+    stress): the same reward for a symmetric response, but no credit for quieting one blade
+    while the other stays large. The evaluation's band peak takes the larger blade; the
+    default ``"sum"`` does not.
 
     ## Starting State
     As the 1 ms env: the damper seated and the pair run for ``warmup`` s (2 s) under the
@@ -189,7 +203,8 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     ``stress_weight`` (>= 0, default 0), ``level_normalized`` (a bool, default False; see
     Observation Space), ``feedforward`` (None, ``"lookup"`` or a dict {frequency Hz:
     {"mean": N, "cos": [N, ...], "sin": [N, ...]}}; see Action Space), the 1 ms env's
-    ``contexts``, ``observe_context`` and
+    ``contexts``, ``observe_context``, ``reward_blades`` (``"sum"`` or ``"max"``, see
+    Rewards) and
     ``reward_normalization`` (with ``"excitation"`` the vibration and stress terms are
     divided by (amplitude / nominal amplitude)^2),
     ``render_mode`` (``"rgb_array"``, ``"human"`` or None: one frame per decision, the
@@ -222,6 +237,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         stress_weight: float = 0.0,
         level_normalized: bool = False,
         feedforward=None,
+        reward_blades: str = "sum",
         render_mode: str | None = None,
     ):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -230,6 +246,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         self.effort_weight = check_real("effort_weight", effort_weight, 0.0, None, low_open=False)
         self.stress_weight = check_real("stress_weight", stress_weight, 0.0, None, low_open=False)
         self.level_normalized = check_bool("level_normalized", level_normalized)
+        self.reward_blades = check_reward_blades(reward_blades)
         self.cfg: EnvConfig = make_config(
             damper_mass=damper_mass, excitation_frequency=excitation_frequency,
             excitation_amplitude=excitation_amplitude, actuation=actuation, n_elements=n_elements,
@@ -241,7 +258,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
             check_real("excitation_frequency", excitation_frequency, MIN_FREQUENCY, None, low_open=False)
         self.render_mode = render_mode
         self.batch = CycleBatch(self.cfg, 1, self.harmonics, self.effort_weight, self.stress_weight,
-                                self.level_normalized, feedforward)
+                                self.level_normalized, feedforward, self.reward_blades)
         self.sim = self.batch.sim
         self.frequency_band = self.cfg.frequency_band
         n_act = 1 + 2 * self.harmonics
