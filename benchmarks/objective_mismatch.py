@@ -25,6 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from damper_env.envs.config import TIP_REF
+
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = ROOT / "docs" / "results" / "models"
 SCREENED = ROOT / "docs" / "results" / "screened" / "frequency_response.csv"
@@ -42,21 +44,26 @@ def episode_terms(policy, freqs, env_kwargs) -> dict:
     obs = venv.observe()
     vib = np.zeros((2, n))
     strs = np.zeros((2, n))
+    blades = np.zeros((n, 2))  # each blade's tip term over the second half, -ms / TIP_REF^2 summed
     pol = policy(venv)
     for k in range(48):
         obs, _, _, _, info = venv.step(pol(obs))
         vib[k // 24] += info["reward_vibration"]
         strs[k // 24] += info["reward_stress"]
+        if k >= 24:
+            blades -= np.asarray(info["mean_square_tip"]) / TIP_REF**2
     return {"tip_first_half": vib[0], "tip_second_half": vib[1], "stress_first_half": strs[0],
-            "stress_second_half": strs[1], "return": vib.sum(0) + strs.sum(0)}
+            "stress_second_half": strs[1], "return": vib.sum(0) + strs.sum(0),
+            "tip_second_half_left": blades[:, 0], "tip_second_half_right": blades[:, 1]}
 
 
-def steady_tips() -> dict:
-    """{design name: {frequency: steady tip amplitude m}} of the screened evaluation."""
+def steady_tips(column: str = "tip_amplitude_m") -> dict:
+    """{design name: {frequency: steady tip amplitude m}} of the screened evaluation (the larger
+    blade's, or ``tip_left_m`` / ``tip_right_m``)."""
     out: dict = {}
     with SCREENED.open() as fh:
         for r in csv.DictReader(fh):
-            out.setdefault(r["name"], {})[round(float(r["frequency_hz"]), 3)] = float(r["tip_amplitude_m"])
+            out.setdefault(r["name"], {})[round(float(r["frequency_hz"]), 3)] = float(r[column])
     return out
 
 
@@ -80,25 +87,26 @@ def main(argv=None) -> dict:
     seeds = sorted(MODELS.glob("sac_seed*/model.zip"))
     per_seed = [episode_terms(lambda v, p=p: sb3_policy(SAC.load(str(p), device="cpu")), FREQS, kw) for p in seeds]
     res["sac_median"] = {k: np.median([s[k] for s in per_seed], axis=0) for k in per_seed[0]}
-    tips = steady_tips()
     out = {"frequencies_hz": list(FREQS), "reset_seed": SEED, "env_kwargs": kw, "sac_models": len(seeds),
            "designs": {}}
     for name, r in res.items():
         out["designs"][name] = {k: [float(x) for x in v] for k, v in r.items()}
-    for name, key in (("table", "optimal_schedule_table"), ("sac_median", None)):
-        if key in tips:
-            out["designs"][name]["steady_tip_m"] = [tips[key].get(round(f, 3)) for f in FREQS]
-        else:  # the median over the ten seeds' rows
-            rows = [tips[f"sac_seed{i}"] for i in range(len(seeds)) if f"sac_seed{i}" in tips]
-            out["designs"][name]["steady_tip_m"] = [float(np.median([r[round(f, 3)] for r in rows]))
-                                                   if all(round(f, 3) in r for r in rows) else None for f in FREQS]
+    for column, key in (("tip_amplitude_m", "steady_tip_m"), ("tip_left_m", "steady_tip_left_m"),
+                        ("tip_right_m", "steady_tip_right_m")):
+        tips = steady_tips(column)
+        out["designs"]["table"][key] = [tips["optimal_schedule_table"].get(round(f, 3)) for f in FREQS]
+        rows = [tips[f"sac_seed{i}"] for i in range(len(seeds)) if f"sac_seed{i}" in tips]  # the seeds' median
+        out["designs"]["sac_median"][key] = [float(np.median([r[round(f, 3)] for r in rows]))
+                                             if all(round(f, 3) in r for r in rows) else None for f in FREQS]
     t, s = out["designs"]["table"], out["designs"]["sac_median"]
-    print(" f (Hz) | return: table, SAC median | tip terms 2nd half | stress 2nd half | steady tip mm: table, SAC")
+    print(" f (Hz) | return: table, SAC median | tip terms 2nd half | stress 2nd half | steady tip mm: table, SAC"
+          " | steady L/R mm: table; SAC")
     for i, f in enumerate(FREQS):
         tip = lambda d, i=i: "–" if d["steady_tip_m"][i] is None else f"{d['steady_tip_m'][i] * 1e3:.3f}"  # noqa: E731
         print(f"{f:6.2f} | {t['return'][i]:7.2f} {s['return'][i]:7.2f} | {t['tip_second_half'][i]:7.2f} "
               f"{s['tip_second_half'][i]:7.2f} | {t['stress_second_half'][i]:7.2f} {s['stress_second_half'][i]:7.2f} | "
-              f"{tip(t)} {tip(s)}")
+              f"{tip(t)} {tip(s)} | {t['steady_tip_left_m'][i] * 1e3:.2f}/{t['steady_tip_right_m'][i] * 1e3:.2f}; "
+              f"{s['steady_tip_left_m'][i] * 1e3:.2f}/{s['steady_tip_right_m'][i] * 1e3:.2f}")
     out["wall_time_s"] = round(time.time() - t0, 1)
     Path(args.out).write_text(json.dumps(out, indent=1))
     print(f"wrote {args.out} in {out['wall_time_s']} s")
