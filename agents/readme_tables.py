@@ -96,6 +96,7 @@ CYCLE = "benchmarks/results_cycle.json"
 SPLIT = "benchmarks/results_training_split.json"
 PILOTS = "benchmarks/results_envelope_pilots.json"
 RESIDUAL = "benchmarks/results_residual_pilots.json"
+MISMATCH = "benchmarks/results_objective_mismatch.json"
 
 
 def rows_by_name(rel: str) -> dict:
@@ -419,6 +420,18 @@ def residual_pilots() -> str:
                   "plain SAC"], rows)
 
 
+def objective_mismatch() -> str:
+    d = load(MISMATCH)
+    t, s = d["designs"]["table"], d["designs"]["sac_median"]
+    rows = []
+    for i, f in enumerate(d["frequencies_hz"]):
+        rows.append([f"{f:g}", num(t["return"][i], 1), num(s["return"][i], 1),
+                     f"{mm(t['steady_tip_left_m'][i], 2)} / {mm(t['steady_tip_right_m'][i], 2)}",
+                     f"{mm(s['steady_tip_left_m'][i], 2)} / {mm(s['steady_tip_right_m'][i], 2)}"])
+    return table(["f (Hz)", "episode return: lookup table", f"SAC, median of {d['sac_models']} seeds",
+                  "steady tip L / R (mm): lookup table", "SAC, median of the seeds"], rows)
+
+
 def _small_pct(x: float) -> str:
     return f"{x:.1g} %" if 0 < abs(x) < 0.005 else f"{num(x, 2)} %"
 
@@ -587,6 +600,7 @@ TABLES = {
     "lookup-contexts": lookup_contexts,
     "context-oracle": context_oracle,
     "residual-pilots": residual_pilots,
+    "objective-mismatch": objective_mismatch,
     "evaluate-screen": evaluate_screen,
 }
 
@@ -612,6 +626,7 @@ SOURCES = {
     "lookup-contexts": [LOOKUP_CONTEXTS],
     "context-oracle": [CONTEXT_ORACLE],
     "residual-pilots": [RESIDUAL, LOOKUP],
+    "objective-mismatch": [MISMATCH],
     "evaluate-screen": [SCREEN],
 }
 
