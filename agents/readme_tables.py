@@ -95,7 +95,7 @@ THROUGHPUT = "benchmarks/results_contexts_throughput.json"
 CYCLE = "benchmarks/results_cycle.json"
 SPLIT = "benchmarks/results_training_split.json"
 PILOTS = "benchmarks/results_envelope_pilots.json"
-RESIDUAL = "benchmarks/results_residual_pilots.json"
+PILOTS23 = "benchmarks/results_learning_pilots.json"
 MISMATCH = "benchmarks/results_objective_mismatch.json"
 
 
@@ -394,13 +394,15 @@ def context_oracle() -> str:
                   "of which: not knowing the context", "of which: what learning leaves"], rows)
 
 
-def residual_pilots() -> str:
-    d = load(RESIDUAL)
+def learning_pilots() -> str:
+    d = load(PILOTS23)
     lookup = load(LOOKUP)["grids"]["evaluation"]["nearest"]["vs_passive_reference_pct"]
+    names = {"residual_envelope": "residual on the table, across the envelope",
+             "residual_nominal": "residual on the table, nominal point",
+             "maxblade_nominal": "reward_blades=\"max\", nominal point"}
     rows = []
     for r in d["runs"].values():
-        kind = "envelope" if "contexts" in r else "nominal"
-        if kind == "envelope":
+        if "contexts" in r:
             nom = next(c for c in r["contexts"] if c["split"] == "nominal")
             nominal = [pct(nom["vs_passive_optimum_pct"]), pct(nom["table_alone_pct"]), pct(nom["default_same_seed_pct"])]
             inter = [x for x in r["contexts"] if x["split"] == "interpolation"]
@@ -412,12 +414,14 @@ def residual_pilots() -> str:
             nominal = [pct(g["vs_passive_optimum_pct"]), pct(lookup), pct(g["plain_run_pct"])]
             interp = ["–"] * 4
         ret = r["returns"]
-        rows.append([f"{kind}, seed {r['seed']} ({r['timesteps'] // 1000}k decisions)", *nominal, *interp,
+        rows.append([f"{names.get(r['pilot'], r['pilot'])}, seed {r['seed']} ({r['timesteps'] // 1000}k decisions)",
+                     *nominal, num(r["nominal_grid"]["band_peak_root_stress_pa"] / 1e6, 1), *interp,
                      " / ".join(num(ret[k], 1) for k in ("passive", "table", "model", "plain_run"))])
-    return table(["pilot", "nominal point: residual on the table", "the table alone", "plain SAC, same seed",
-                  "interpolation contexts, mean: residual", "the table alone", "plain SAC, same seed",
-                  "residual, worst context", "return on its 8 evaluation episodes: passive / table / residual / "
-                  "plain SAC"], rows)
+    return table(["pilot", "nominal point: the pilot", "the table alone", "plain SAC, same seed",
+                  "its band-peak root stress, 48-frequency grid (MPa)",
+                  "interpolation contexts, mean: the pilot", "the table alone", "plain SAC, same seed",
+                  "the pilot, worst context", "return on its 8 evaluation episodes, its reward: passive / table / "
+                  "the pilot / plain SAC"], rows)
 
 
 def objective_mismatch() -> str:
@@ -599,7 +603,7 @@ TABLES = {
     "lookup-table": lookup_table,
     "lookup-contexts": lookup_contexts,
     "context-oracle": context_oracle,
-    "residual-pilots": residual_pilots,
+    "learning-pilots": learning_pilots,
     "objective-mismatch": objective_mismatch,
     "evaluate-screen": evaluate_screen,
 }
@@ -625,7 +629,7 @@ SOURCES = {
     "lookup-table": [LOOKUP],
     "lookup-contexts": [LOOKUP_CONTEXTS],
     "context-oracle": [CONTEXT_ORACLE],
-    "residual-pilots": [RESIDUAL, LOOKUP],
+    "learning-pilots": [PILOTS23, LOOKUP],
     "objective-mismatch": [MISMATCH],
     "evaluate-screen": [SCREEN],
 }

@@ -1,16 +1,16 @@
 algo: sac
 env_id: damper_env/SemiActiveDamperCycle-v0
 seed: 0
-total_timesteps: 60000
+total_timesteps: 40000
 n_envs: 1
 vec_env: native
 env_kwargs:
   resonance_fraction: 0.5
   stress_weight: 1.0
-  contexts: envelope
-  reward_normalization: excitation
-  observe_context: true
-  feedforward: lookup
+  contexts: null
+  reward_normalization: null
+  observe_context: false
+  reward_blades: max
 hyperparams:
   env_kwargs:
     resonance_fraction: 0.5
@@ -19,7 +19,7 @@ hyperparams:
     reward_normalization: excitation
     observe_context: true
   n_timesteps: 60000
-  policy: AsymmetricMlpPolicy
+  policy: MlpPolicy
   n_envs: 1
   learning_rate: 0.001
   buffer_size: 100000
@@ -31,7 +31,7 @@ hyperparams:
   gradient_steps: 1
   ent_coef: auto
   use_sde: false
-  policy_kwargs: dict(actor_hidden_dims=4, net_arch=[64, 64])
+  policy_kwargs: dict(net_arch=[64, 64])
 device: cpu
 torch_threads: 1
 versions:
@@ -44,27 +44,34 @@ versions:
   scipy: 1.17.1
   numba: 0.68.1
   ray: 2.58.0
-started: 20261217-140803
+started: 20261217-151140
 command:
 - train.py
 - --algo
 - sac
 - --seeds
 - 0-1
+- --total-timesteps
+- '40000'
+- --hyperparams
+- policy='MlpPolicy'
+- policy_kwargs='dict(net_arch=[64, 64])'
 - --env-kwargs
-- feedforward=lookup
+- contexts=None
+- observe_context=false
+- reward_normalization=None
+- reward_blades=max
 - --log-dir
-- /work/pilot_ff/logs
+- /work/pilot_ff/maxblade
 - --no-progress
 git:
-  commit: 71bff11fde6605733dfeec4a393267c463709e5f
+  commit: 0a210cd6278f6dd270a5704e5963cbfb806e1636
   dirty: true
-timesteps_planned: 60000
-eval_freq: 3000
-checkpoint_freq: 6000
-passive_eval_return: -352.3266296386719
-wall_time_s: 1884.9
-timesteps_done: 60000
+timesteps_planned: 40000
+eval_freq: 2000
+checkpoint_freq: 4000
+passive_eval_return: -157.42686462402344
+wall_time_s: 2232.4
+timesteps_done: 40000
 interrupted: false
-final_eval_return: -117.04263305664062
-# passive_eval_return above was recorded before commit 4f09e18, which fixed it for feedforward runs (it played the passive load's action as a residual on the table); benchmarks/results_residual_pilots.json (returns.passive) gives the passive damper's return on these evaluation episodes
+final_eval_return: -97.7649917602539

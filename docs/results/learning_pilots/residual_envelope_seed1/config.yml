@@ -67,4 +67,4 @@ wall_time_s: 1894.1
 timesteps_done: 60000
 interrupted: false
 final_eval_return: -99.20654296875
-# passive_eval_return above was recorded before commit 4f09e18, which fixed it for feedforward runs (it played the passive load's action as a residual on the table); benchmarks/results_residual_pilots.json (returns.passive) gives the passive damper's return on these evaluation episodes
+# passive_eval_return above was recorded before commit 4f09e18, which fixed it for feedforward runs (it played the passive load's action as a residual on the table); benchmarks/results_learning_pilots.json (returns.passive) gives the passive damper's return on these evaluation episodes
