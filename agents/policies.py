@@ -7,10 +7,11 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 
 import numpy as np
+
+from damper_env.envs.feedforward import schedule_table
 
 __all__ = ["sb3_policy", "SB3Policy", "ScheduleTablePolicy", "ConstantPolicy", "constant_policy"]
 
@@ -121,28 +122,14 @@ class ScheduleTablePolicy:
         if interpolation not in self.INTERPOLATIONS:
             raise ValueError(f"interpolation={interpolation!r} must be one of {list(self.INTERPOLATIONS)}")
         self.interpolation = interpolation
-        if not isinstance(table, dict) or not table:
-            raise ValueError(f"table must be a non-empty dict {{frequency Hz: schedule}}, got {table!r:.80}")
         batch = env.batch
         self.i_freq = batch.i_freq
         self.band = tuple(float(x) for x in env.cfg.frequency_band)
         self.n_act = batch.n_act
-        h = (self.n_act - 1) // 2
-        freqs = sorted(table)
-        for f in freqs:
-            if not (isinstance(f, (int, float)) and math.isfinite(f) and f > 0):
-                raise ValueError(f"table frequency {f!r} must be a positive finite number of Hz")
-            sched = table[f]
-            if not isinstance(sched, dict) or set(sched) - {"mean", "cos", "sin"} or "mean" not in sched:
-                raise ValueError(f"table[{f}] = {sched!r} must be a dict with 'mean' and optional 'cos', 'sin' (N)")
-            if max(len(sched.get("cos", ())), len(sched.get("sin", ()))) > h:
-                raise ValueError(f"table[{f}] has harmonics beyond the env's harmonics={h}")
-        self.frequencies = np.array(freqs, float)
         # the actions at the table's frequencies: the action is affine in the schedule, so
         # interpolating actions is interpolating the schedules' coefficients
-        one = batch.action_for_schedule
-        self.actions = np.array([one(table[f]["mean"], table[f].get("cos", ()), table[f].get("sin", ()))
-                                 for f in freqs], float)
+        self.table = schedule_table(table, (self.n_act - 1) // 2, batch.action_for_schedule)
+        self.frequencies, self.actions = self.table.frequencies, self.table.actions
 
     def frequency(self, obs) -> np.ndarray:
         """The excitation frequency (Hz) of each row of ``obs``, undoing the observation's scaling."""
@@ -152,8 +139,8 @@ class ScheduleTablePolicy:
 
     def __call__(self, obs) -> np.ndarray:
         f = self.frequency(obs)
-        if self.interpolation == "nearest":  # argmin takes the first, the lower frequency, at a tie
-            return self.actions[np.abs(f[:, None] - self.frequencies[None, :]).argmin(axis=1)]
+        if self.interpolation == "nearest":  # the lower frequency at a tie
+            return self.table(f)
         return np.stack([np.interp(f, self.frequencies, self.actions[:, j]) for j in range(self.n_act)], axis=1)
 
 

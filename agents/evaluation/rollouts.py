@@ -166,7 +166,7 @@ def evaluate_cycle_policy(policy, freqs, in_band, settings: EvalSettings, env_kw
         if not np.all(np.isfinite(act)):
             raise ValueError(f"{name}: the policy returned a non-finite action {act[~np.isfinite(act).all(1)][0]}")
         rows = np.flatnonzero(active)
-        batch.play(batch.agent_actions(act[rows], rows), rows)
+        batch.play(batch.agent_actions(np.clip(act[rows], -1.0, 1.0), rows), rows)
         obs[rows] = batch.obs[rows]
         for i in rows:
             h = batch.histories(i)

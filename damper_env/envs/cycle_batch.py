@@ -153,10 +153,9 @@ class CycleBatch:
         return a
 
     def agent_actions(self, a: np.ndarray, rows: np.ndarray) -> np.ndarray:
-        """The actions that the agent's actions ``a`` (len(rows), n_act) play: ``a`` clipped to
-        [-1, 1], or with a ``feedforward`` table, the table's action at each env's frequency plus
-        that, clipped again (``damper_env.envs.feedforward``)."""
-        a = np.clip(a, -1.0, 1.0)
+        """The actions that the agent's actions ``a`` (len(rows), n_act, already clipped to [-1, 1])
+        play: ``a`` itself, or with a ``feedforward`` table, the table's action at each env's
+        frequency plus ``a``, clipped (``damper_env.envs.feedforward``)."""
         if self.feedforward is None:
             return a
         return np.clip(self.feedforward(self.frequency[rows]) + a, -1.0, 1.0)
@@ -278,12 +277,13 @@ class CycleBatch:
         """The reward terms of the cycle just played by ``rows`` (``SemiActiveDamperCycleEnv``, Rewards)."""
         ms, mss = self.ms[rows], self.mss[rows]
         if self.reward_blades == "max":  # the larger blade, twice: a symmetric response scores as with "sum"
-            ms = np.repeat(ms.max(axis=1, keepdims=True), 2, axis=1)
-            mss = np.repeat(mss.max(axis=1, keepdims=True), 2, axis=1)
-        vib = -(ms[:, 0] + ms[:, 1]) / TIP_REF**2
+            tip, root = 2.0 * ms.max(axis=1), 2.0 * mss.max(axis=1)
+        else:
+            tip, root = ms[:, 0] + ms[:, 1], mss.sum(axis=1)
+        vib = -tip / TIP_REF**2
         eff = -self.effort_weight * np.sum((a - self.prev[rows]) ** 2, axis=1) if self.effort_weight \
             else np.zeros(rows.size)
-        strs = -self.stress_weight * mss.sum(axis=1) / STRESS_REF**2 if self.stress_weight else np.zeros(rows.size)
+        strs = -self.stress_weight * root / STRESS_REF**2 if self.stress_weight else np.zeros(rows.size)
         w = self.sim.reward_weight
         if w is not None:  # reward_normalization
             vib = vib * w[rows]

@@ -22,7 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["LOOKUP_TABLE_PATH", "FEEDFORWARD_NAMES", "FeedforwardTable", "load_schedule_table", "feedforward_table"]
+__all__ = ["LOOKUP_TABLE_PATH", "FEEDFORWARD_NAMES", "FeedforwardTable", "load_schedule_table", "schedule_table",
+           "feedforward_table"]
 
 #: the nominal lookup table (its rows: frequency_hz, schedule_N), written by agents.schedule_oracle --lookup
 LOOKUP_TABLE_PATH = Path(__file__).with_name("data") / "lookup_schedules.json"
@@ -49,22 +50,46 @@ class FeedforwardTable:
         return self.actions[np.abs(f[:, None] - self.frequencies[None, :]).argmin(axis=1)]
 
 
-def _check_schedule(f, sched, harmonics: int) -> None:
+def _check_schedule(name: str, f, sched, harmonics: int) -> None:
     if not isinstance(sched, dict) or "mean" not in sched or set(sched) - {"mean", "cos", "sin"}:
-        raise ValueError(f"feedforward table[{f}] = {sched!r:.80} must be a dict with 'mean' and optional "
-                         "'cos', 'sin' (N)")
+        raise ValueError(f"{name}[{f}] = {sched!r:.80} must be a dict with 'mean' and optional 'cos', 'sin' (N)")
     cos, sin = sched.get("cos", []), sched.get("sin", [])
-    if len(cos) != len(sin) or len(cos) > harmonics:
-        raise ValueError(f"feedforward table[{f}]: 'cos' and 'sin' must have the same length, at most "
-                         f"harmonics={harmonics}; got {len(cos)} and {len(sin)}")
+    if max(len(cos), len(sin)) > harmonics:
+        raise ValueError(f"{name}[{f}] has harmonics beyond the env's: {max(len(cos), len(sin))} terms, at most "
+                         f"harmonics={harmonics}")
+    if len(cos) != len(sin):
+        raise ValueError(f"{name}[{f}]: 'cos' and 'sin' must have the same length; got {len(cos)} and {len(sin)}")
     for v in (sched["mean"], *cos, *sin):
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise ValueError(f"feedforward table[{f}] = {sched!r:.80}: every load must be a finite number of N")
+            raise ValueError(f"{name}[{f}] = {sched!r:.80}: every load must be a finite number of N")
+
+
+def schedule_table(value, harmonics: int, action_for_schedule, name: str = "table") -> FeedforwardTable:
+    """A table {frequency Hz: {"mean", "cos", "sin"}} (N) checked, as its ascending frequencies
+    and their actions ``action_for_schedule(mean, cos, sin)``, unclipped. String keys (as YAML
+    or JSON give them) are frequencies too. Errors name the table as ``name``."""
+    if not isinstance(value, dict) or not value:
+        raise ValueError(f"{name} must be a non-empty dict {{frequency Hz: schedule}}, got {value!r:.80}")
+    rows = []
+    for f, sched in value.items():
+        try:
+            hz = float(f)
+        except (TypeError, ValueError):
+            hz = math.nan
+        if isinstance(f, bool) or not (math.isfinite(hz) and hz > 0):
+            raise ValueError(f"{name} frequency {f!r} must be a positive finite number of Hz")
+        _check_schedule(name, f, sched, harmonics)
+        rows.append((hz, action_for_schedule(sched["mean"], sched.get("cos", ()), sched.get("sin", ()))))
+    rows.sort(key=lambda r: r[0])
+    freqs = np.array([r[0] for r in rows])
+    if np.any(np.diff(freqs) == 0):
+        raise ValueError(f"{name} has a repeated frequency: {freqs.tolist()}")
+    return FeedforwardTable(freqs, np.array([r[1] for r in rows], float))
 
 
 def feedforward_table(value, harmonics: int, action_for_schedule) -> FeedforwardTable | None:
     """``feedforward`` checked: None, a name of ``FEEDFORWARD_NAMES`` or a dict {frequency Hz:
-    schedule}; the table's actions through ``action_for_schedule(mean, cos, sin)``."""
+    schedule}; the table's actions through ``action_for_schedule(mean, cos, sin)``, clipped to [-1, 1]."""
     if value is None:
         return None
     if isinstance(value, str):
@@ -75,19 +100,5 @@ def feedforward_table(value, harmonics: int, action_for_schedule) -> Feedforward
     if not isinstance(value, dict) or not value:
         raise ValueError(f"feedforward={value!r:.80} must be None, one of {list(FEEDFORWARD_NAMES)} or a non-empty "
                          "dict {frequency Hz: {'mean': N, 'cos': [...], 'sin': [...]}}")
-    rows = []
-    for f, sched in value.items():
-        try:
-            hz = float(f)  # YAML and JSON keys may be strings
-        except (TypeError, ValueError):
-            hz = math.nan
-        if isinstance(f, bool) or not (math.isfinite(hz) and hz > 0):
-            raise ValueError(f"feedforward table frequency {f!r} must be a positive finite number of Hz")
-        _check_schedule(f, sched, harmonics)
-        rows.append((hz, np.clip(action_for_schedule(sched["mean"], sched.get("cos", ()), sched.get("sin", ())),
-                                 -1.0, 1.0)))
-    rows.sort(key=lambda r: r[0])
-    freqs = np.array([r[0] for r in rows])
-    if np.any(np.diff(freqs) == 0):
-        raise ValueError(f"feedforward table has a repeated frequency: {freqs.tolist()}")
-    return FeedforwardTable(freqs, np.array([r[1] for r in rows]))
+    table = schedule_table(value, harmonics, action_for_schedule, name="feedforward table")
+    return FeedforwardTable(table.frequencies, np.clip(table.actions, -1.0, 1.0))

@@ -1,8 +1,9 @@
 """The per-cycle env's ``feedforward`` table: the agent's action as a residual on a lookup table.
 
-Oracles: the lookup-table controller ``agents.policies.ScheduleTablePolicy`` (a second
-implementation of the table's nearest-frequency lookup, from the observation's frequency)
-driving the plain env, and the documented composition clip(table + clip(residual)).
+Oracles: the lookup-table controller ``agents.policies.ScheduleTablePolicy`` driving the plain
+env (it reads the frequency from the observation, and shares the table parsing and the
+nearest lookup, which ``tests/agents/test_schedule_table.py`` checks against schedules
+computed by hand), and the documented composition clip(table + clip(residual)).
 """
 
 from __future__ import annotations
