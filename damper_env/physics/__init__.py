@@ -11,6 +11,7 @@ from .model import DamperModel, PairFrequencies, build_model, pair_frequencies
 from .params import (
     ActuatorParams,
     BeamParams,
+    BrakeParams,
     DamperParams,
     ExcitationParams,
     ScenarioParams,
@@ -21,6 +22,7 @@ from .state import contact_forces, energy_ledger, excitation_array, initial_stat
 __all__ = [
     "ActuatorParams",
     "BeamParams",
+    "BrakeParams",
     "DamperModel",
     "DamperParams",
     "DivergenceError",

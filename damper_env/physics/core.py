@@ -36,11 +36,13 @@ class DivergenceError(RuntimeError):
 def _kernel_layout(lay: Layout) -> tuple:
     """The state and augmented indices of ``lay`` in the order the kernels unpack them (the
     kernels take them as an argument, so a kernel from numba's disk cache never holds stale
-    offsets): nx, load, then ``StateTail`` (z .. w_act), then ``AugmentedTail`` (command .. rate)."""
+    offsets): nx, load, then ``StateTail`` (z .. w_act), then ``AugmentedTail`` (command .. rate),
+    then the brake's slider, status and augmented slider (``BrakeTail``; -1 without the brake)."""
     nx = lay.nx
     aug = AUGMENTED_TAIL
     return (nx, lay.load, lay.z, lay.time, lay.w_ext, lay.d_mat, lay.d_fric, lay.status, lay.unsettled,
-            lay.stored_ref, lay.w_act, nx + aug.command, nx + aug.one, nx + aug.z, nx + aug.load, nx + aug.rate)
+            lay.stored_ref, lay.w_act, nx + aug.command, nx + aug.one, nx + aug.z, nx + aug.load, nx + aug.rate,
+            lay.brake_z, lay.brake_status, lay.aug_brake_z)
 
 
 @numba.njit(cache=True)
@@ -55,20 +57,64 @@ def _face_forces(kn, kt, cn, ct, mu, st, p, sf, pd, sd, z):
     return nf, sg * mu * nf
 
 
+@numba.njit(cache=True)
+def _brake_status(sb, x, v, fb, zb, kb, cb, mub, released):
+    """The brake's status at the end of a piece taken in status ``sb``: stuck while the spring
+    and dashpot force k_b (x - z_b) + c_b v stays within mu_b F_b; sliding while the slider
+    keeps moving the way it slides. A released brake (F_b = 0 over the whole piece) keeps
+    sliding: it carries no force, whichever way the wedge moves."""
+    if sb == STICK:
+        ttr = kb * (x - zb) + cb * v
+        if abs(ttr) <= mub * fb:
+            return STICK
+        return SLIP_POS if ttr > 0.0 else SLIP_NEG
+    if released:
+        return sb
+    sg = 1.0 if sb == SLIP_POS else -1.0
+    zend = x - sg * mub * fb / kb
+    return sb if sg * (zend - zb) >= 0.0 else STICK
+
+
+@numba.njit(cache=True)
+def _brake_piece(sb, x0, x1, fb1, zb, kb, mub):
+    """(slider at the piece's end, the brake's work on the wedge over the piece) for a piece
+    taken in brake status ``sb`` from wedge position ``x0`` to ``x1``. Sliding, the slider
+    moves so that the spring holds the slip force mu_b F_b; the dissipation is the
+    trapezoidal sum of T dz_b, T = k_b (x - z_b) (as a face's), taken >= 0, and the work is
+    minus that. (Not fast-math: a released brake's zero stretch must stay exactly zero.)"""
+    zb1 = zb
+    if sb != STICK:
+        sg = 1.0 if sb == SLIP_POS else -1.0
+        zb1 = x1 - sg * mub * fb1 / kb
+    t_old = kb * (x0 - zb)
+    t_new = kb * (x1 - zb1)
+    return zb1, -max(0.0, 0.5 * (t_old + t_new) * (zb1 - zb))
+
+
 @numba.njit(cache=True, fastmath=True)
 def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc, msq, hist,
-             diss, ivr, lay):
+             diss, ivr, lay, brk):
     """Advance every state ``n_sub`` substeps of ``h``. See ``advance``.
 
     ``diss``: the dissipative actuation (``advance(..., dissipative=True)``), with ``ivr`` the
     state index of the wedge's radial velocity; ``diss=False`` is the force actuator.
     ``lay``: the state and augmented indices, ``_kernel_layout``.
+    ``brk``: the brake's (k_b, c_b, mu_b), ``DamperModel.brake_constants`` (empty without it).
+    With the brake the achieved "load" is the clamp force F_b, which does not push the wedge;
+    the brake's slider and status are advanced like a face's, and the actuator work is the
+    brake's friction work on the wedge, -(its dissipation), never positive.
     """
     n_env = states.shape[0]
     n_lev = phi.shape[0] - 1
     units = 1 << n_lev
     nz = phi.shape[3]
-    nx, ip, iz, it, iwe, idm, idf, ist, ius, _, iwa, acmd, aone, az, aload, arate = lay
+    nx, ip, iz, it, iwe, idm, idf, ist, ius, _, iwa, acmd, aone, az, aload, arate, ibz, ibs, abz = lay
+    brake = ibz >= 0
+    kb = brk[0] if brake else 0.0
+    cb = brk[1] if brake else 0.0
+    mub = brk[2] if brake else 0.0
+    ivd = ivr - n  # the wedge's radial translation
+    zb = 0.0
     zeta = np.zeros(nz)
     xnew = np.zeros(nx)
     g = np.zeros(4)
@@ -77,9 +123,10 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
     zp = np.zeros(2)
     z1 = np.zeros(2)
     rr = np.zeros(7)
-    status = np.zeros(2, dtype=np.int64)
-    start = np.zeros(2, dtype=np.int64)
-    new = np.zeros(2, dtype=np.int64)
+    # face statuses left, right, and the brake's (STICK without it: combination offset 0)
+    status = np.full(3, STICK, dtype=np.int64)
+    start = np.zeros(3, dtype=np.int64)
+    new = np.full(3, STICK, dtype=np.int64)
     record = hist.shape[2] > 0
     for e in range(n_env):
         st = states[e]
@@ -91,6 +138,9 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
         for f in range(2):
             status[f] = int(st[ist + f])
             zp[f] = st[iz + f]
+        if brake:
+            status[2] = int(st[ibs])
+            zb = st[ibz]
         for r in range(4):
             s = 0.0
             for j in range(n):
@@ -144,12 +194,15 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                     zeta[aload + 1] = fr0
                     zeta[arate] = rl
                     zeta[arate + 1] = rrt
+                    if brake:
+                        zeta[abz] = zb
                     start[0] = status[0]
                     start[1] = status[1]
+                    start[2] = status[2]
                     settled = False
                     mode = 0
                     for itn in range(MAX_ITER):
-                        mode = 4 * status[0] + status[1]
+                        mode = 4 * status[0] + status[1] + 16 * (status[2] - STICK)
                         pm = phi[lv, mode]
                         for i in range(nx):
                             s = 0.0
@@ -189,23 +242,28 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                                     zend = sf - sg * mu * nf / kt
                                     nw = sfo if sg * (zend - zp[f]) >= 0.0 else STICK
                             new[f] = nw
-                        if new[0] == status[0] and new[1] == status[1]:
+                        if brake:
+                            new[2] = _brake_status(status[2], xnew[ivd], xnew[ivr], xnew[ip], zb, kb, cb, mub,
+                                                   p0e == 0.0 and pce == 0.0)
+                        if new[0] == status[0] and new[1] == status[1] and new[2] == status[2]:
                             settled = True
                             break
                         if itn == MAX_ITER - 1:
                             break
                         if itn == MAX_ITER - 2:
-                            # a face cycling between stick and slip within the
-                            # piece: take it as stuck for this piece
-                            for f in range(2):
+                            # a face (or the brake) cycling between stick and slip within
+                            # the piece: take it as stuck for this piece
+                            for f in range(3):
                                 if new[f] != status[f] and new[f] != OPEN and status[f] != OPEN:
                                     new[f] = STICK
                         status[0] = new[0]
                         status[1] = new[1]
-                    changed = status[0] != start[0] or status[1] != start[1]
+                        status[2] = new[2]
+                    changed = status[0] != start[0] or status[1] != start[1] or status[2] != start[2]
                     if (changed or not settled) and lv < n_lev:
                         status[0] = start[0]
                         status[1] = start[1]
+                        status[2] = start[2]
                         lv += 1
                         phase = 0
                         s_cur = 1.0
@@ -250,11 +308,13 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                         if nxt == 4:
                             status[0] = start[0]
                             status[1] = start[1]
+                            status[2] = start[2]
                             lv += 1
                             continue
                         if nxt >= 0:
                             status[0] = start[0]
                             status[1] = start[1]
+                            status[2] = start[2]
                             phase = nxt
                             if nxt == 1:
                                 s_cur = 0.5 * (s_lo + s_hi)
@@ -283,7 +343,11 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                     for j in range(nz):
                         s += rm[q, j] * zeta[j]
                     rr[q] = s
-                w_act = pce * rr[4] + (p0e - pce) * rr[5]
+                zb1 = zb
+                if brake:
+                    zb1, w_act = _brake_piece(status[2], st[ivd], xnew[ivd], xnew[ip], zb, kb, mub)
+                else:
+                    w_act = pce * rr[4] + (p0e - pce) * rr[5]
                 w_ext = fl0 * rr[0] + fr0 * rr[1] + rl * rr[2] + rrt * rr[3] + w_act + rr[6]
                 qm = quads[lv, mode]
                 dm = 0.0
@@ -308,6 +372,9 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                 for f in range(2):
                     zp[f] = z1[f]
                     st[iz + f] = z1[f]
+                if brake:
+                    zb = zb1
+                    st[ibz] = zb1
                 done += units >> lv
             # tips about their running mean (an exponential moving average with weight
             # alpha per substep; alpha = 0 keeps the reference fixed)
@@ -341,6 +408,8 @@ def _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_su
                 hist[e, k, 12] = st[ivr]
         for f in range(2):
             st[ist + f] = float(status[f])
+        if brake:
+            st[ibs] = float(status[2])
         msq[e, 0] = acc0 / n_sub
         msq[e, 1] = acc1 / n_sub
         msq[e, 2] = acc2 / n_sub
@@ -437,6 +506,7 @@ def advance(model: DamperModel, states, actuator_command, excitation, n_sub: int
         bool(dissipative),
         model.n_dof + model.radial_dof,
         _kernel_layout(model.layout),
+        model.brake_constants,
     )
     if not msq.max() < sc.beam.length**2:  # also catches NaN
         bad = np.flatnonzero(~np.isfinite(msq).all(1) | (msq > sc.beam.length**2).any(1))
@@ -465,12 +535,14 @@ def mean_rate_for(time_constant: float, substep: float) -> float:
 
 @numba.njit(cache=True)
 def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc, out, oidx, oscale, ooff, obs,
-             lay):
-    """Fill ``out`` (columns in the order of ``MEAS_FIELDS``) and ``obs``; see ``measure``."""
-    _, ip, iz, it, iwe, idm, idf, ist, _, iref, iwa, _, _, _, _, _ = lay
+             lay, ivr, brk):
+    """Fill ``out`` (columns in the order of ``MEAS_FIELDS``) and ``obs``; see ``measure``. With
+    the brake the state's achieved load is the clamp force, which loads the wedge with nothing
+    (radial load and statics without it), and the stuck brake spring's energy is stored."""
+    _, ip, iz, it, iwe, idm, idf, ist, _, iref, iwa, _, _, _, _, _, ibz, _, _ = lay
     for e in range(states.shape[0]):
         st = states[e]
-        p = st[ip]
+        p = st[ip] if ibz < 0 else 0.0
         out[e, 0] = st[wl] - st[wr] - statics[4] - statics[5] * p
         out[e, 1] = st[n + wl] - st[n + wr]
         out[e, 2] = st[itl] - statics[0] - statics[2] * p
@@ -508,6 +580,9 @@ def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc
                 sq += K[i, j] * st[j]
                 sv += M[i, j] * st[n + j]
             estore += 0.5 * (qi * sq + vi * sv)
+        if ibz >= 0:
+            eb = st[ivr - n] - st[ibz]
+            estore += 0.5 * brk[0] * eb * eb
         out[e, 13] = st[iwe]
         out[e, 14] = st[idf]
         out[e, 15] = st[idf + 1]
@@ -524,11 +599,11 @@ def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc
 
 @numba.njit(cache=True)
 def _advance_measure(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc,
-                     msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay):
+                     msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay, brk):
     _advance(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc, msq,
-             np.empty((0, 0, 0)), diss, ivr, lay)
+             np.empty((0, 0, 0)), diss, ivr, lay, brk)
     _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc, out, oidx, oscale, ooff, obs,
-             lay)
+             lay, ivr, brk)
     worst = 0.0
     for e in range(msq.shape[0]):
         for j in range(4):
@@ -560,12 +635,12 @@ def _step_args(model: DamperModel, states, command, exc, n_sub, msq, tip_mean, m
             model.substep, model.n_dof, model.tip_dofs[0], model.tip_dofs[1], tip_mean, float(mean_rate), n_sub,
             states, command, exc, msq, model.mass, model.stiffness, wl, wr,
             float(model.const_force[model.radial_dof]), statics, meas, *obs_map, obs,
-            bool(dissipative), model.n_dof + model.radial_dof, _kernel_layout(model.layout))
+            bool(dissipative), model.n_dof + model.radial_dof, _kernel_layout(model.layout), model.brake_constants)
 
 
 @numba.njit(cache=True)
 def _play_cycle(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc,
-                msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay,
+                msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay, brk,
                 semi_active, f_cmd, p0, cs, ss, max_load, i_sin, i_cos, i_load, root_cols, limit,
                 out_meas, out_roots, out_obs_load, out_cmds):
     """``n`` control periods of one env under the schedule P(theta) = p0 + sum_k cs[k] cos (k+1)
@@ -591,7 +666,8 @@ def _play_cycle(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n
         else:
             pcmd[0] = 0.0
         worst = _advance_measure(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd,
-                                 exc, msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay)
+                                 exc, msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay,
+                                 brk)
         if not worst < limit:
             return i
         for j in range(out.shape[1]):
@@ -604,7 +680,7 @@ def _play_cycle(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n
 
 @numba.njit(cache=True)
 def _play_cycles(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc,
-                 msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay,
+                 msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay, brk,
                  semi_active, f_cmd, p0, cs, ss, max_load, i_sin, i_cos, i_load, root_cols, limit,
                  env_rows, n_steps, out_meas, out_roots, out_obs_load, out_cmds):
     """``_play_cycle`` for each env ``env_rows[r]`` of the batch (one model), through its own
@@ -617,7 +693,7 @@ def _play_cycles(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, 
         m = n_steps[r]
         bad = _play_cycle(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean[e : e + 1], alpha, n_sub,
                           states[e : e + 1], pcmd[e : e + 1], exc[e : e + 1], msq[e : e + 1], M, K, wl, wr, f_c,
-                          statics, out[e : e + 1], oidx, oscale, ooff, obs[e : e + 1], diss, ivr, lay,
+                          statics, out[e : e + 1], oidx, oscale, ooff, obs[e : e + 1], diss, ivr, lay, brk,
                           semi_active, f_cmd[e], p0[e], cs[e], ss[e], max_load, i_sin, i_cos, i_load, root_cols,
                           limit, out_meas[e, :m], out_roots[e, :m], out_obs_load[e, :m], out_cmds[e, :m])
         if bad >= 0:
@@ -684,6 +760,8 @@ def measure(model: DamperModel, states, statics, excitation, out=None, obs_map=N
         *(obs_map if obs_map is not None else (_NO_IDX, _NO_F, _NO_F)),
         obs if obs is not None else _NO_OBS,
         _kernel_layout(model.layout),
+        model.n_dof + model.radial_dof,
+        model.brake_constants,
     )
     return out
 

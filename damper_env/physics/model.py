@@ -60,7 +60,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
@@ -71,7 +71,7 @@ from .blas import single_blas_thread
 from .params import GRAVITY, ScenarioParams, check_real
 
 __all__ = ["DamperModel", "build_model", "pair_frequencies", "PairFrequencies", "Layout", "Assembly", "assemble",
-           "STATE_TAIL", "AUGMENTED_TAIL"]
+           "STATE_TAIL", "AUGMENTED_TAIL", "BRAKE_TAIL"]
 
 
 class StateTail(NamedTuple):
@@ -88,7 +88,18 @@ class StateTail(NamedTuple):
     unsettled: int = 9  # count of substeps whose state combination did not settle
     stored_ref: int = 10  # stored energy at reset, J
     w_act: int = 11  # work of the actuator's load since reset, J (part of the input work)
-    size: int = 12  # the state's length is nx + size
+    size: int = 12  # the state's length is nx + size (+ BRAKE_TAIL.size with the brake)
+
+
+class BrakeTail(NamedTuple):
+    """The state's entries of the brake (``ScenarioParams.brake``), after ``StateTail``'s, and
+    the augmented vector's one, after ``AugmentedTail``'s (offsets from the end of each)."""
+
+    z: int = 0  # state: the brake's slider z_b, m (on the wedge's radial translation)
+    status: int = 1  # state: 1 stick, 2 slip+ (outward), 3 slip-
+    size: int = 2
+    aug_z: int = 0  # augmented: z_b at the piece's start, m
+    aug_size: int = 1
 
 
 class AugmentedTail(NamedTuple):
@@ -106,6 +117,7 @@ class AugmentedTail(NamedTuple):
 #: the state's tail (``StateTail``) and the augmented vector's (``AugmentedTail``)
 STATE_TAIL = StateTail()
 AUGMENTED_TAIL = AugmentedTail()
+BRAKE_TAIL = BrakeTail()
 
 
 @dataclass(frozen=True)
@@ -119,10 +131,13 @@ class Layout:
     state combination did not settle, the stored energy at reset (J), and the work of the
     actuator's load since reset (J, part of the input work). Each ``StateTail`` name is an
     index attribute (``layout.time``; pairs give their first index), ``size`` the length.
-    ``nz`` is the length of the augmented step vector (``AugmentedTail``).
+    ``nz`` is the length of the augmented step vector (``AugmentedTail``). With ``brake`` the
+    state and the augmented vector end with the brake's entries (``BrakeTail``):
+    ``brake_z``, ``brake_status`` and ``aug_brake_z``; without it these are -1.
     """
 
     n: int
+    brake: bool = False
 
     @property
     def nx(self) -> int:
@@ -134,7 +149,19 @@ class Layout:
 
     @property
     def nz(self) -> int:
-        return self.nx + AUGMENTED_TAIL.size
+        return self.nx + AUGMENTED_TAIL.size + (BRAKE_TAIL.aug_size if self.brake else 0)
+
+    @property
+    def brake_z(self) -> int:
+        return self.nx + STATE_TAIL.size + BRAKE_TAIL.z if self.brake else -1
+
+    @property
+    def brake_status(self) -> int:
+        return self.nx + STATE_TAIL.size + BRAKE_TAIL.status if self.brake else -1
+
+    @property
+    def aug_brake_z(self) -> int:
+        return self.nx + AUGMENTED_TAIL.size + BRAKE_TAIL.aug_z if self.brake else -1
 
 
 def _tail_index(name: str, offset: int) -> property:
@@ -144,6 +171,8 @@ def _tail_index(name: str, offset: int) -> property:
 for _name, _offset in STATE_TAIL._asdict().items():
     setattr(Layout, _name, _tail_index(_name, _offset))
 del _name, _offset
+Layout.size = property(lambda self: self.nx + STATE_TAIL.size + (BRAKE_TAIL.size if self.brake else 0),
+                       doc="the state's length")
 
 
 @dataclass(frozen=True, eq=False)
@@ -151,7 +180,9 @@ class DamperModel:
     """Assembled model and exact step matrices for one substep ``h`` (s).
 
     All arrays are float64 and read-only by convention. Build with ``build_model``.
-    The per-combination arrays are indexed by ``4 * status_left + status_right``.
+    The per-combination arrays are indexed by ``4 * status_left + status_right``; with the
+    brake (``scenario.brake``) they have 48 combinations, indexed by
+    ``16 * (brake_status - 1) + 4 * status_left + status_right``.
     """
 
     scenario: ScenarioParams
@@ -171,6 +202,8 @@ class DamperModel:
     phi: np.ndarray  # (levels+1, 16, nx, nz) exact step maps, step h / 2**level
     work_rows: np.ndarray  # (levels+1, 16, 7, nz) exact work functionals over a step
     dissipation_forms: np.ndarray  # (levels+1, 16, nz, nz) int v'(C + C_contact)v dt
+    #: the brake's (k_b, c_b, mu_b) (N/m, N s/m, -), or empty without the brake
+    brake_constants: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def n_dof(self) -> int:
@@ -360,10 +393,11 @@ def _build_matrices(sc: ScenarioParams, h: float) -> DamperModel:
     M, K, C, G, kc = asm.mass, asm.stiffness, asm.damping, asm.gap_matrix, asm.contact_stiffness
     F, fc, vd = asm.load_vectors, asm.const_force, asm.radial_dof
     n = M.shape[0]
-    lay = Layout(n)
+    brake = sc.brake
+    lay = Layout(n, brake is not None)
     nx, nz = lay.nx, lay.nz
     Minv = np.linalg.inv(M)
-    tau = sc.actuator.time_constant
+    tau = sc.actuator.time_constant if brake is None else brake.time_constant
     mu = sc.damper.friction_coefficient
     cc = 2.0 * sc.damper.contact_damping_ratio * np.sqrt(kc * sc.damper.mass)
     aug = AUGMENTED_TAIL
@@ -372,7 +406,8 @@ def _build_matrices(sc: ScenarioParams, h: float) -> DamperModel:
     base[:n, n : 2 * n] = np.eye(n)
     base[n : 2 * n, :n] = -Minv @ K
     base[n : 2 * n, n : 2 * n] = -Minv @ C
-    base[n : 2 * n, iP] = Minv[:, vd]
+    if brake is None:  # the actuator's load pushes the wedge; the brake's clamp force does not
+        base[n : 2 * n, iP] = Minv[:, vd]
     base[n : 2 * n, ione] = Minv @ fc
     base[n : 2 * n, iff : iff + 2] = Minv @ F
     base[iP, iP] = -1.0 / tau
@@ -380,23 +415,32 @@ def _build_matrices(sc: ScenarioParams, h: float) -> DamperModel:
     base[iff : iff + 2, irt : irt + 2] = np.eye(2)
     sv = slice(n, 2 * n)
     L = LEVELS
-    phis = np.zeros((L + 1, 16, nx, nz))
-    rows = np.zeros((L + 1, 16, 7, nz))
-    quads = np.zeros((L + 1, 16, nz, nz))
-    for sl in range(4):
-        for sr in range(4):
-            k = 4 * sl + sr
-            A, Cd = _mode_matrix(base, Minv, G, kc, cc, mu, sl, sr, n, iz)
-            Q = np.zeros((nz, nz))
-            Q[sv, sv] = C + Cd
-            for lv, (phi, j0, j1, je, xq) in enumerate(_level_matrices(A, Q, tau, h, L)):
-                phis[lv, k] = phi[:nx]
-                rows[lv, k, 0:2] = F.T @ j0[sv]
-                rows[lv, k, 2:4] = F.T @ j1[sv]
-                rows[lv, k, 4] = j0[n + vd]
-                rows[lv, k, 5] = je[n + vd]
-                rows[lv, k, 6] = fc @ j0[sv]
-                quads[lv, k] = xq
+    n_comb = 16 if brake is None else 48
+    phis = np.zeros((L + 1, n_comb, nx, nz))
+    rows = np.zeros((L + 1, n_comb, 7, nz))
+    quads = np.zeros((L + 1, n_comb, nz, nz))
+    brake_constants = np.zeros(0) if brake is None else np.array(
+        [brake.stiffness, 2.0 * brake.damping_ratio * math.sqrt(brake.stiffness * sc.damper.mass),
+         brake.friction_coefficient])
+    for k in range(n_comb):
+        sb, sl, sr = 1 + k // 16, (k % 16) // 4, k % 4
+        A, Cd = _mode_matrix(base, Minv, G, kc, cc, mu, sl, sr, n, iz)
+        if brake is not None:
+            _add_brake(A, Cd, Minv, brake_constants, sb, n, vd, iP, lay.aug_brake_z)
+        Q = np.zeros((nz, nz))
+        Q[sv, sv] = C + Cd
+        # a sliding brake does not use its slider's augmented entry (the last): discretise
+        # without it, so that the released brake's steps are those of the passive model,
+        # bit for bit (the same matrix sizes give the same sums)
+        m = nz - 1 if brake is not None and sb != 1 else nz
+        for lv, (phi, j0, j1, je, xq) in enumerate(_level_matrices(A[:m, :m], Q[:m, :m], tau, h, L)):
+            phis[lv, k, :, :m] = phi[:nx]
+            rows[lv, k, 0:2, :m] = F.T @ j0[sv]
+            rows[lv, k, 2:4, :m] = F.T @ j1[sv]
+            rows[lv, k, 4, :m] = j0[n + vd]
+            rows[lv, k, 5, :m] = je[n + vd]
+            rows[lv, k, 6, :m] = fc @ j0[sv]
+            quads[lv, k, :m, :m] = xq
     if not (np.all(np.isfinite(phis)) and np.all(np.isfinite(quads))):
         raise ValueError(f"substep={h!r} gives a non-finite step matrix")
     return DamperModel(
@@ -417,7 +461,26 @@ def _build_matrices(sc: ScenarioParams, h: float) -> DamperModel:
         phi=phis,
         work_rows=rows,
         dissipation_forms=quads,
+        brake_constants=brake_constants,
     )
+
+
+def _add_brake(A, Cd, Minv, constants, sb: int, n: int, vd: int, iP: int, izb: int) -> None:
+    """Add the brake in status ``sb`` (1 stick, 2 slip+, 3 slip-) to a combination's system
+    matrix ``A`` and dashpot form ``Cd``, in place. Stuck: the spring k_b to the held slider
+    z_b (the augmented entry ``izb``) and its dashpot c_b on the wedge's radial translation;
+    sliding outward (slip+) or inward: the force -+mu_b F_b, F_b the achieved clamp force (the
+    state's ``load`` entry ``iP``, which follows the command through the lag)."""
+    kb, cb, mub = constants
+    sv = slice(n, 2 * n)
+    if sb == 1:
+        A[sv, vd] -= kb * Minv[:, vd]
+        A[sv, n + vd] -= cb * Minv[:, vd]
+        A[sv, izb] += kb * Minv[:, vd]
+        Cd[vd, vd] += cb
+    else:
+        sg = 1.0 if sb == 2 else -1.0
+        A[sv, iP] -= sg * mub * Minv[:, vd]
 
 
 @dataclass(frozen=True)

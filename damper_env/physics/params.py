@@ -35,6 +35,7 @@ __all__ = [
     "DamperParams",
     "ExcitationParams",
     "ActuatorParams",
+    "BrakeParams",
     "ScenarioParams",
     "check_real",
     "default_scenario",
@@ -247,6 +248,45 @@ class ActuatorParams:
         _validate(self, {"time_constant": POS, "max_load": POS})
 
 
+@dataclass(frozen=True)
+class BrakeParams:
+    """Controllable friction brake between the disc and the wedge (``ScenarioParams.brake``).
+
+    A third Jenkins element, on the wedge's radial translation v_d: a stiff spring k_b to a
+    slider z_b that is held while the spring force stays within mu_b F_b, and slides with
+    the force +-mu_b F_b (opposing the slip) beyond it. F_b is the clamp force, which
+    follows its command through a first-order lag like the force actuator's load. The clamp
+    acts normal to the slip, so the device itself puts no work into the structure: all it
+    can do is dissipate (a strictly semi-active device). The damper keeps its own
+    centrifugal load; with F_b = 0 the model is the passive one.
+
+    Attributes:
+        friction_coefficient: mu_b of the pad on the wedge, -. 0.35, the middle of the
+            0.3-0.45 of sintered metallic brake pads on steel.
+        stiffness: k_b, N/m, the pad's tangential contact stiffness in stick. 1e8 N/m, the
+            same order as the damper's own contacts (``DamperParams.tangential_stiffness``).
+        damping_ratio: zeta_b of a dashpot c_b = 2 zeta_b sqrt(k_b m) in parallel with the
+            stuck spring (m the damper mass), -. 0.5, as ``DamperParams.contact_damping_ratio``
+            and for the same reason: it damps the stiff stuck mode (about 3.6 kHz at 0.2 kg).
+        max_clamp: largest clamp force F_b,max, N. The force actuator's ``max_load``: the same
+            piezo stack, now pressing the pad. mu_b F_b,max = 8.3 kN, about the centrifugal
+            load of the 0.2 kg damper (7.9 kN), so the brake can hold the wedge against the
+            radial part of the contact forces.
+        time_constant: first-order lag of the achieved clamp force, s: the stack's 0.3 ms
+            (``ActuatorParams.time_constant``).
+    """
+
+    friction_coefficient: float = 0.35
+    stiffness: float = 1.0e8
+    damping_ratio: float = 0.5
+    max_clamp: float = ActuatorParams.max_load
+    time_constant: float = ActuatorParams.time_constant
+
+    def __post_init__(self):
+        _validate(self, {"friction_coefficient": POS, "stiffness": POS, "damping_ratio": NONNEG,
+                         "max_clamp": POS, "time_constant": POS})
+
+
 #: largest Kelvin-Voigt retardation time accepted, s (damping ratio 0.73 at 23.2 Hz)
 MAX_MATERIAL_LOSS = 1.0e-2
 #: largest element count tried when looking for meshes with a node at the platform
@@ -262,6 +302,8 @@ class ScenarioParams:
         damper: damper and contact properties.
         excitation: excitation, rotor speed and gravity.
         actuator: semi-active actuator.
+        brake: the controllable brake on the wedge (``BrakeParams``), or None (default): no
+            brake, the model of every other actuation.
         n_elements: Timoshenko elements per blade (seed: 3 and 6; default 6).
         material_loss: Kelvin-Voigt retardation time eta, s (seed Table I's 2.5e-4);
             material damping matrix C = eta * K of the blades, so a mode at omega has the
@@ -277,6 +319,7 @@ class ScenarioParams:
     damper: DamperParams = field(default_factory=DamperParams)
     excitation: ExcitationParams = field(default_factory=ExcitationParams)
     actuator: ActuatorParams = field(default_factory=ActuatorParams)
+    brake: BrakeParams | None = None
     n_elements: int = 6
     material_loss: float = 2.5e-4
     band: tuple = (22.0, 29.0)
@@ -287,6 +330,8 @@ class ScenarioParams:
                 f"ScenarioParams.n_elements={self.n_elements!r} must be an integer >= 1"
             )
         _validate(self, {"material_loss": (0.0, MAX_MATERIAL_LOSS, False, False)})
+        if self.brake is not None and not isinstance(self.brake, BrakeParams):
+            raise ValueError(f"ScenarioParams.brake={self.brake!r} must be a BrakeParams or None")
         band = self.band
         if isinstance(band, (str, bytes, dict)) or not hasattr(band, "__len__") or len(band) != 2:
             raise ValueError(

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .core import OPEN, SLIP_POS, STICK
+from .core import OPEN, SLIP_NEG, SLIP_POS, STICK
 from .model import DamperModel
 
 __all__ = ["excitation_array", "initial_state", "tip_displacement", "contact_forces", "energy_ledger",
-           "stored_energy"]
+           "stored_energy", "brake_force"]
 
 
 def excitation_array(frequency, amplitude, phase_left, interblade_phase, n_env: int) -> np.ndarray:
@@ -30,6 +30,10 @@ def initial_state(model: DamperModel, actuator_load=0.0, n_env: int = 1) -> np.n
     centrifugal load, gravity and ``actuator_load`` (N, radial, already achieved), with
     relaxed tangential springs (sliders at the tangential gaps): the state reached when
     the load is applied slowly with some dither, and the frictionless wedge equilibrium.
+
+    With the brake (``scenario.brake``) ``actuator_load`` is the achieved clamp force, which
+    does not load the wedge: the brake's spring is relaxed (its slider at the wedge's radial
+    position), stuck if the clamp force is positive and released (sliding) at 0.
     """
     lay = model.layout
     n = model.n_dof
@@ -39,7 +43,8 @@ def initial_state(model: DamperModel, actuator_load=0.0, n_env: int = 1) -> np.n
     kn_only = kc.copy()
     kn_only[1::2] = 0.0
     Ks = model.stiffness + G.T @ (kn_only[:, None] * G)
-    rhs = model.const_force[None, :] + np.outer(pa, np.eye(n)[model.radial_dof])
+    brake = lay.brake
+    rhs = model.const_force[None, :] + (0.0 if brake else np.outer(pa, np.eye(n)[model.radial_dof]))
     q = np.linalg.solve(Ks, rhs.T).T
     states = np.zeros((n_env, lay.size))
     states[:, :n] = q
@@ -54,6 +59,11 @@ def initial_state(model: DamperModel, actuator_load=0.0, n_env: int = 1) -> np.n
     states[:, lay.z + 1] = g[:, 3]
     states[:, lay.status] = 1.0
     states[:, lay.status + 1] = 1.0
+    if brake:
+        if np.any(pa < 0.0):
+            raise ValueError(f"actuator_load={pa.tolist()!r}: the brake's clamp force must be >= 0 N")
+        states[:, lay.brake_z] = q[:, model.radial_dof]
+        states[:, lay.brake_status] = np.where(pa > 0.0, STICK, SLIP_POS)
     states[:, lay.stored_ref] = stored_energy(model, states)
     return states
 
@@ -93,18 +103,22 @@ def energy_ledger(model: DamperModel, states) -> dict:
     ``stored`` is kinetic + blade strain + contact spring energy; ``input`` is the work
     of the excitation and of all radial loads (centrifugal, gravity, actuator) since
     reset, and ``stored`` is measured from its value at reset (so ``input`` equals
-    ``material + friction.sum() + stored``).
+    ``material + friction.sum() + stored``). With the brake, ``input`` includes the brake's
+    work on the wedge (never positive), and ``brake`` is its dissipation, minus that work.
     """
     lay = model.layout
     w_ext = states[:, lay.w_ext].copy()
     material = states[:, lay.d_mat].copy()
     friction = states[:, lay.d_fric : lay.d_fric + 2].copy()
     stored = stored_energy(model, states) - states[:, lay.stored_ref]
-    return {"input": w_ext, "friction": friction, "material": material, "stored": stored}
+    out = {"input": w_ext, "friction": friction, "material": material, "stored": stored}
+    if lay.brake:
+        out["brake"] = -states[:, lay.w_act]
+    return out
 
 
 def stored_energy(model: DamperModel, states) -> np.ndarray:
-    """Kinetic + blade strain + contact spring energy, J, shape (n_env,)."""
+    """Kinetic + blade strain + contact spring energy (and the brake spring's), J, shape (n_env,)."""
     n = model.n_dof
     lay = model.layout
     kc = model.contact_stiffness
@@ -117,4 +131,22 @@ def stored_energy(model: DamperModel, states) -> np.ndarray:
     kin = 0.5 * np.einsum("ei,ij,ej->e", v, model.mass, v)
     strain = 0.5 * np.einsum("ei,ij,ej->e", q, model.stiffness, q)
     contact = 0.5 * (normal**2 / kc[0::2]).sum(1) + 0.5 * (fr**2 / kc[1::2]).sum(1)
+    if lay.brake:
+        eb = states[:, model.radial_dof] - states[:, lay.brake_z]
+        contact = contact + 0.5 * model.brake_constants[0] * eb**2
     return kin + strain + contact
+
+
+def brake_force(model: DamperModel, states) -> tuple[np.ndarray, np.ndarray]:
+    """(force, status) of the brake, (n_env,) each: the force of the wedge on the brake, N
+    (outward positive; the brake holds the wedge with minus this), and its status (1 stick,
+    2 slip+ outward, 3 slip-). Stuck: k_b (v_d - z_b) + c_b v_d'; sliding: +-mu_b F_b."""
+    lay = model.layout
+    if not lay.brake:
+        raise ValueError("brake_force: this model has no brake (ScenarioParams.brake is None)")
+    kb, cb, mub = model.brake_constants
+    n, vd = model.n_dof, model.radial_dof
+    status = states[:, lay.brake_status]
+    stuck = kb * (states[:, vd] - states[:, lay.brake_z]) + cb * states[:, n + vd]
+    slip = mub * states[:, lay.load] * np.where(status == SLIP_POS, 1.0, np.where(status == SLIP_NEG, -1.0, 0.0))
+    return np.where(status == STICK, stuck, slip), status.astype(np.int64)
