@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from ..physics.model import pair_frequencies
-from ..physics.params import ScenarioParams, check_real
+from ..physics.params import BrakeParams, ScenarioParams, check_real
 from ..physics.scenario import (
     FREQ_BOUND,
     MAX_STATIC_DEFLECTION,  # noqa: F401  (re-exported: semi_active and tests import it from here)
@@ -81,7 +81,7 @@ MAX_WARMUP_SUBSTEPS = 1_200_000
 #: half-width added on each side of the first-pair resonance interval, Hz
 RESONANCE_MARGIN = 0.5
 #: accepted values of ``actuation`` and ``start``
-ACTUATIONS = ("semi-active", "dissipative", "passive")
+ACTUATIONS = ("semi-active", "dissipative", "passive", "brake")
 STARTS = ("settled", "rest")
 #: accepted values of ``reward_normalization``: None, or "excitation": the vibration (and
 #: stress) terms divided by (excitation_amplitude / the scenario's amplitude)^2, so that a
@@ -168,11 +168,14 @@ def make_config(
 ) -> EnvConfig:
     """Validate the env arguments (see ``SemiActiveDamperEnv``) and build the config."""
     if not isinstance(actuation, str) or actuation not in ACTUATIONS:
-        raise ValueError(f"actuation={actuation!r} must be 'semi-active', 'dissipative' or 'passive'")
+        raise ValueError(f"actuation={actuation!r} must be 'semi-active', 'dissipative', 'passive' or 'brake'")
     if not isinstance(start, str) or start not in STARTS:
         raise ValueError(f"start={start!r} must be 'settled' or 'rest'")
     privileged = check_bool("privileged", privileged)
+    physics, brake = _brake_overrides(physics, actuation)
     sc = _apply_overrides(ScenarioParams(), physics)
+    if brake is not None:
+        sc = dataclasses.replace(sc, brake=brake)
     mass = check_real("damper_mass", damper_mass, 0.0, 10.0)
     step = sc.element_step() or MAX_ELEMENTS + 1
     allowed = list(range(step, MAX_ELEMENTS + 1, step))
@@ -258,6 +261,25 @@ def make_config(
         observe_context=observe_context,
         reward_normalization=reward_normalization,
     )
+
+
+def _brake_overrides(physics, actuation: str):
+    """(the other overrides, the brake's ``BrakeParams`` or None): ``actuation="brake"`` gives the
+    scenario the brake, with ``physics={"brake": {...}}`` overriding its defaults; the brake's
+    overrides need that actuation."""
+    if not isinstance(physics, dict) or "brake" not in physics:
+        return physics, (BrakeParams() if actuation == "brake" else None)
+    rest = {k: v for k, v in physics.items() if k != "brake"}
+    val = physics["brake"]
+    if actuation != "brake":
+        raise ValueError(f"physics['brake']={val!r} needs actuation='brake', got {actuation!r}")
+    if not isinstance(val, dict):
+        raise TypeError(f"physics['brake']={val!r} must be a dict, got {type(val).__name__}")
+    names = {f.name for f in dataclasses.fields(BrakeParams)}
+    for k in val:
+        if k not in names:
+            raise TypeError(f"unknown physics parameter brake.{k}; known: {sorted(names)}")
+    return rest, BrakeParams(**val)
 
 
 def _check_feedforward(ff, max_load: float, actuation: str):

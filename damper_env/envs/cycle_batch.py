@@ -33,7 +33,7 @@ from .feedforward import feedforward_table
 from .sim import OBS_FREQUENCY, OBS_LOAD, DamperSim, obs_space
 
 __all__ = ["CycleBatch", "cycle_obs_space", "CONTROL_PERIOD", "LEVEL_FLOOR", "LEVEL_CEILING", "LEVEL_TIP_BOUND",
-           "HISTORY_KEYS"]
+           "HISTORY_KEYS", "BRAKE_HISTORY_KEYS"]
 
 #: period of the inner 1 ms control loop that plays the load schedule, s
 CONTROL_PERIOD = 1.0e-3
@@ -47,6 +47,9 @@ _WRAP_TOL = 1.0e-9
 #: the per-sample histories of a cycle in ``info``, in order
 HISTORY_KEYS = ("time_history", "tip_history", "root_stress_history", "radial_load_history",
                 "load_command_history", "friction_force_history")
+#: the histories that ``actuation="brake"`` adds: the wedge's force on the brake (N) and the
+#: brake's status (1 stick, 2 slip+, 3 slip-); there ``load_command_history`` is the clamp command
+BRAKE_HISTORY_KEYS = ("brake_force_history", "brake_state_history")
 #: measurement columns the compiled features read: time, tips L/R, platform gap, phase sin, cos
 _FEATURE_COLS = np.array([MEAS.time, MEAS.tips.start, MEAS.tips.start + 1, MEAS.relative_displacement,
                           MEAS.phase_sin, MEAS.phase_cos], dtype=np.int64)
@@ -116,9 +119,16 @@ class CycleBatch:
         self._load = np.zeros(n)
         self._buf = None
         # each env's passive load, the command's reference: the sim's own array with contexts
-        # (``set_context`` updates it in place), else the one value repeated
-        self._f_c = self.sim.f_c if np.ndim(self.sim.f_c) else np.full(n, self.sim.f_c)
+        # (``set_context`` updates it in place), else the one value repeated; the brake's clamp
+        # command has no reference (it does not load the wedge)
+        if self.sim.brake:
+            self._f_c = np.zeros(n)
+        else:
+            self._f_c = self.sim.f_c if np.ndim(self.sim.f_c) else np.full(n, self.sim.f_c)
         #: the ``feedforward`` table (``feedforward.FeedforwardTable``) or None
+        if feedforward is not None and self.sim.brake:
+            raise ValueError(f"feedforward={feedforward!r:.60} is a table of the force actuator's load schedules; "
+                             "actuation='brake' sets a clamp force, so it takes feedforward=None")
         self.feedforward = feedforward_table(feedforward, harmonics, self.action_for_schedule)
 
     # -------------------------------------------------------------------- reset
@@ -327,6 +337,8 @@ class CycleBatch:
             "radial_load_history": meas[i, :m, MEAS.radial_load].copy(),
             "load_command_history": cmds[i, :m].copy() if sim.semi_active else np.full(m, sim.passive_load(i)),
             "friction_force_history": meas[i, :m, MEAS.friction].copy(),
+            **({"brake_force_history": meas[i, :m, MEAS.brake_force].copy(),
+                "brake_state_history": meas[i, :m, MEAS.brake_status].copy()} if sim.brake else {}),
         }
 
     def batch_histories(self) -> dict:
@@ -350,6 +362,8 @@ class CycleBatch:
             "radial_load_history": m[:, :, MEAS.radial_load].copy(),
             "load_command_history": cmd,
             "friction_force_history": m[:, :, MEAS.friction].copy(),
+            **({"brake_force_history": m[:, :, MEAS.brake_force].copy(),
+                "brake_state_history": m[:, :, MEAS.brake_status].copy()} if sim.brake else {}),
         }
         for v in out.values():
             v[pad] = np.nan
@@ -358,7 +372,7 @@ class CycleBatch:
     def trim(self, info: dict, i: int) -> dict:
         """One env's dict of a split ``batch_info`` with its histories cut to its own cycle."""
         m = int(self.steps[i])
-        for k in HISTORY_KEYS:
+        for k in HISTORY_KEYS + (BRAKE_HISTORY_KEYS if self.sim.brake else ()):
             info[k] = info[k][:m]
         info["cycle_steps"] = m
         info["cycle"] = int(info["cycle"])

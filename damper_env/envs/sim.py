@@ -94,9 +94,14 @@ def _obs_map(cfg: EnvConfig, sc=None) -> tuple:
     }
     offset = {"radial_load": -1 - 2 * p_lo / (p_hi - p_lo), "excitation_frequency": -(hi + lo) / (hi - lo)}
     fields = OBS_FIELDS + (PRIVILEGED_FIELDS if cfg.privileged else ())
-    return (np.array([getattr(MEAS, f) for f in fields], dtype=np.int64),
-            np.array([scale[f] for f in fields], float),
-            np.array([offset.get(f, 0) for f in fields], float))
+    idx = np.array([getattr(MEAS, f) for f in fields], dtype=np.int64)
+    scales = np.array([scale[f] for f in fields], float)
+    offsets = np.array([offset.get(f, 0) for f in fields], float)
+    if sc.brake is not None:  # the load entry observes the brake's achieved clamp force, [0, F_b,max]
+        idx[OBS_LOAD] = MEAS.clamp_force
+        scales[OBS_LOAD] = 2.0 / sc.brake.max_clamp
+        offsets[OBS_LOAD] = -1.0
+    return idx, scales, offsets
 
 
 def split_infos(batch: dict, n: int) -> list[dict]:
@@ -189,9 +194,11 @@ class DamperSim:
         self.model: DamperModel = build_model(cfg.scenario, cfg.substep)
         sc = cfg.scenario
         self.f_c = float(self.model.const_force[self.model.radial_dof])  # N, outward
-        self.max_load = sc.actuator.max_load
-        # the action sets the load in both actuated modes; "dissipative" clips it in the core
-        self.semi_active = cfg.actuation in ("semi-active", "dissipative")
+        # the action sets the load in both actuated modes ("dissipative" clips it in the core), and
+        # the brake's clamp force with the brake
+        self.brake = cfg.actuation == "brake"
+        self.max_load = sc.brake.max_clamp if self.brake else sc.actuator.max_load
+        self.semi_active = cfg.actuation in ("semi-active", "dissipative", "brake")
         self.dissipative = cfg.actuation == "dissipative"
         if cfg.feedforward is not None:  # (N0, A cos phi, A sin phi), N
             mean, amp, phase = cfg.feedforward
@@ -274,6 +281,8 @@ class DamperSim:
         """
         if not self.semi_active:
             return np.zeros(action.shape[0])
+        if self.brake:  # the clamp force (a+1)/2 * F_b,max; it does not load the wedge
+            return load_for_action(action, self.max_load)
         if self.cfg.feedforward is None:
             return load_for_action(action, self.max_load) - self.f_c
         mean, ac, as_ = self._ff
@@ -286,7 +295,10 @@ class DamperSim:
         return action_for_load(np.asarray(total, float), self.max_load)
 
     def passive_action(self, row: int = 0) -> float:
-        """The constant action that holds env ``row``'s own (centrifugal minus gravity) load."""
+        """The constant action that holds env ``row``'s own (centrifugal minus gravity) load; with
+        the brake, -1: the released brake, which is the passive damper."""
+        if self.brake:
+            return -1.0
         return float(self.action_for_total_load(self.passive_load(row)))
 
     def passive_load(self, row: int = 0) -> float:
@@ -423,7 +435,7 @@ class DamperSim:
             "normal_force": m[..., MEAS.normal].copy(),
             "friction_force": m[..., MEAS.friction].copy(),
             "radial_load": one(mt[MEAS.radial_load]),
-            "actuator_command": one(cmd + fc),
+            "actuator_command": one(cmd if self.brake else cmd + fc),
             "excitation_frequency": one(freq),
             "actuator_work": one(mt[MEAS.energy_actuator]),
             "mean_square_tip": q[..., :2].copy(),
@@ -433,7 +445,10 @@ class DamperSim:
                 "friction": m[..., MEAS.energy_friction].copy(),
                 "material": one(mt[MEAS.energy_material]),
                 "stored": one(mt[MEAS.energy_stored]),
+                **({"brake": 0.0 - one(mt[MEAS.energy_actuator])} if self.brake else {}),
             },
+            **({"brake_force": one(mt[MEAS.brake_force]), "brake_state": one(mt[MEAS.brake_status])}
+               if self.brake else {}),
             **terms,
             "context": ctx,
         }

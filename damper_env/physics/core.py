@@ -539,7 +539,7 @@ def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc
     """Fill ``out`` (columns in the order of ``MEAS_FIELDS``) and ``obs``; see ``measure``. With
     the brake the state's achieved load is the clamp force, which loads the wedge with nothing
     (radial load and statics without it), and the stuck brake spring's energy is stored."""
-    _, ip, iz, it, iwe, idm, idf, ist, _, iref, iwa, _, _, _, _, _, ibz, _, _ = lay
+    _, ip, iz, it, iwe, idm, idf, ist, _, iref, iwa, _, _, _, _, _, ibz, ibs, _ = lay
     for e in range(states.shape[0]):
         st = states[e]
         p = st[ip] if ibz < 0 else 0.0
@@ -593,6 +593,18 @@ def _measure(states, G, kc, cc, mu, M, K, n, itl, itr, wl, wr, f_c, statics, exc
         out[e, 20] = st[itr]
         out[e, 21] = exc[e, 0] / (2.0 * math.pi)
         out[e, 22] = st[iwa]
+        if ibz >= 0:  # the brake: its force on the wedge's radial translation, status, clamp
+            sb = int(st[ibs])
+            if sb == STICK:
+                out[e, 23] = brk[0] * (st[ivr - n] - st[ibz]) + brk[1] * st[ivr]
+            else:
+                out[e, 23] = (1.0 if sb == SLIP_POS else -1.0) * brk[2] * st[ip]
+            out[e, 24] = sb
+            out[e, 25] = st[ip]
+        else:
+            out[e, 23] = 0.0
+            out[e, 24] = 0.0
+            out[e, 25] = 0.0
         for k in range(oidx.shape[0]):
             obs[e, k] = out[e, oidx[k]] * oscale[k] + ooff[k]
 

@@ -51,7 +51,11 @@ MEAS_FIELDS = (
     "tip_left",  # m, absolute
     "tip_right",  # m
     "excitation_frequency",  # Hz
-    "energy_actuator",  # J since reset: work of the actuator's load (part of energy_input)
+    "energy_actuator",  # J since reset: work of the actuator's load (part of energy_input); with
+    # the brake, the brake's work on the wedge (never positive)
+    "brake_force",  # N, the wedge's force on the brake, outward positive (0 without the brake)
+    "brake_status",  # 1 stick, 2 slip+ (outward), 3 slip- (0 without the brake)
+    "clamp_force",  # N, the brake's achieved clamp force F_b (0 without the brake)
 )
 
 

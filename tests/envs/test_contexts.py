@@ -119,7 +119,7 @@ def test_checkers_clean_with_contexts(env_id, observe):
     sb3_check(gym.make(env_id, contexts="envelope", observe_context=observe), warn=True)
 
 
-@pytest.mark.parametrize("actuation", ["passive", "dissipative"])
+@pytest.mark.parametrize("actuation", ["passive", "dissipative", "brake"])
 def test_contexts_in_every_actuation(actuation):
     env = gym.make(damper_env.CYCLE_ENV_ID, contexts="envelope", actuation=actuation, excitation_frequency=23.5)
     _, info = env.reset(seed=4)

@@ -17,7 +17,7 @@ from gymnasium.vector import SyncVectorEnv
 import damper_env  # noqa: F401  (registers the envs)
 from damper_env import CYCLE_ENV_ID
 from damper_env.envs import DamperCycleVectorEnv, SB3CycleVecEnv
-from damper_env.envs.cycle_batch import HISTORY_KEYS
+from damper_env.envs.cycle_batch import BRAKE_HISTORY_KEYS, HISTORY_KEYS
 
 WARM = 0.1
 T_MAX = 6
@@ -46,6 +46,7 @@ def test_make_vec_gives_the_native_per_cycle_vector_env():
     {"level_normalized": True, "effort_weight": 0.2},
     {"actuation": "dissipative", "harmonics": 1},
     {"actuation": "passive"},
+    {"actuation": "brake", "contexts": "envelope"},
     {"feedforward": "lookup", "contexts": "envelope"},
 ])
 def test_vector_env_equals_single_envs_bit_for_bit(kwargs):
@@ -82,7 +83,7 @@ def test_vector_env_equals_single_envs_bit_for_bit(kwargs):
             assert set(flat) == set(ref)
             for k, v in ref.items():
                 got = np.asarray(flat[k])[i]
-                if k in HISTORY_KEYS:
+                if k in HISTORY_KEYS + BRAKE_HISTORY_KEYS:
                     np.testing.assert_array_equal(got[:m], v, err_msg=k)
                     assert np.isnan(got[m:]).all(), k
                 else:

@@ -366,7 +366,8 @@ _FEATURE_KEYS = ("mean_square_tip", "mean_square_root_stress", "reward_vibration
 
 
 @pytest.mark.parametrize("kwargs", [{}, {"actuation": "passive"}, {"actuation": "dissipative"}, {"harmonics": 3},
-                                    {"contexts": "envelope"}, {"level_normalized": True}, {"effort_weight": 0.3}])
+                                    {"contexts": "envelope"}, {"level_normalized": True}, {"effort_weight": 0.3},
+                                    {"actuation": "brake"}])
 def test_compiled_cycle_equals_the_step_by_step_reference(kwargs, monkeypatch):
     """The fast path (``CycleBatch.play``: one compiled call for the physics of a decision and
     one for its features) against the slow reference (``CycleBatch.play_reference``:
