@@ -30,6 +30,7 @@ __all__ = [
     "SynchronousModulation",
     "TwicePerCycleModulation",
     "StickRelease",
+    "ClippedOptimalBrake",
     "PolicyController",
     "load_to_action",
     "CLASSICAL_LAWS",
@@ -195,6 +196,40 @@ class StickRelease(Controller):
         return np.where(stick, load_to_action(self.high, self.max_load), load_to_action(self.low, self.max_load))
 
 
+@dataclasses.dataclass
+class ClippedOptimalBrake(Controller):
+    """On-off clamp of the brake (``actuation="brake"``) after Karnopp's clipped-optimal idea.
+
+    A semi-active device can apply a desired force only while that force opposes the motion
+    it acts on (Karnopp, Crosby & Harwood 1974, skyhook; clipped optimal: Dyke, Spencer,
+    Sain & Carlson 1996, Smart Mater. Struct. 5, 565-575). Here the desired radial force on
+    the wedge is synchronous, of the sign of cos(theta + phase) (the force actuator's best
+    law is a synchronous load), and the brake can apply it while it opposes the wedge's
+    radial velocity v_r: the clamp is ``on`` (N) then and ``off`` else. It measures v_r (a
+    velocity sensor on the damper, which the observation and so the agents do not have),
+    read from the env it is bound to. Parameters: ``on``, ``off`` (N), ``phase`` (rad).
+    """
+
+    on: float
+    off: float
+    phase: float
+    name: str = "clipped_optimal_brake"
+
+    def bind(self, sim) -> None:
+        super().bind(sim)
+        self._sim = sim
+        self._iv = sim.model.n_dof + sim.model.radial_dof
+
+    def __call__(self, obs):
+        vr = self._sim.states[:, self._iv]
+        desired = obs[:, 6] * math.cos(self.phase) - obs[:, 5] * math.sin(self.phase)  # cos(theta + phase)
+        clamp = desired * vr < 0.0
+        return np.where(clamp, load_to_action(self.on, self.max_load), load_to_action(self.off, self.max_load))
+
+    def params(self) -> dict:
+        return {"on": self.on, "off": self.off, "phase": self.phase}
+
+
 class PolicyController(Controller):
     """A trained SB3 policy, deterministic.
 
@@ -217,9 +252,11 @@ class PolicyController(Controller):
 
 
 CLASSICAL_LAWS = {
+    "constant_load": ConstantLoad,  # tuned as a law with the brake only (a constant clamp)
     "lyapunov_switching": LyapunovSwitching,
     "homogeneous_friction": HomogeneousFriction,
     "synchronous_modulation": SynchronousModulation,
     "twice_per_cycle": TwicePerCycleModulation,
     "stick_release": StickRelease,
+    "clipped_optimal_brake": ClippedOptimalBrake,  # tuned with the brake only
 }

@@ -27,10 +27,18 @@ TUNED_PATH = Path(__file__).with_name("tuned_laws.json")
 
 def search_space(env_kwargs=None) -> dict:
     """Candidate parameters of each law (loads expressed via equivalent damper masses: the
-    centrifugal load per kg of the env's scenario times a mass)."""
+    centrifugal load per kg of the env's scenario times a mass). With ``actuation="brake"``
+    the loads are clamp forces, and a constant clamp is a law of its own (``constant_load``:
+    with the force actuator a constant load is a passive design, swept as one)."""
     per_kg = centrifugal_load_per_kg(env_kwargs)
     kg = lambda m: float(m * per_kg)  # noqa: E731
-    return {
+    brake = (env_kwargs or {}).get("actuation") == "brake"
+    constant = {"constant_load": [{"load": kg(m)} for m in (0.025, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4, 0.6)],
+                "clipped_optimal_brake": [
+                    {"on": kg(on), "off": kg(off), "phase": float(p)}
+                    for on, off, p in itertools.product([0.2, 0.3, 0.5], [0.0, 0.1],
+                                                        np.linspace(0, 2 * np.pi, 8, endpoint=False))]}
+    return {**(constant if brake else {}),
         "lyapunov_switching": [
             {"high": kg(h), "low": kg(lo)}
             for h, lo in itertools.product([0.2, 0.25, 0.3, 0.35, 0.5, 0.6], [0.0, 0.1, 0.15, 0.2])
@@ -69,6 +77,7 @@ def reduced_space(env_kwargs=None) -> dict:
     phases4 = np.linspace(0, 2 * np.pi, 4, endpoint=False)
     on_grid = lambda p: np.min(np.abs(np.angle(np.exp(1j * (p - phases4))))) < 1e-9  # noqa: E731
     return {
+        **({k: full[k] for k in ("constant_load", "clipped_optimal_brake") if k in full}),
         "lyapunov_switching": [c for c in full["lyapunov_switching"] if near(c["high"], [0.2, 0.3, 0.5])],
         "homogeneous_friction": [c for c in full["homogeneous_friction"] if near(c["gain"], [0.05, 0.2])],
         "synchronous_modulation": [c for c in full["synchronous_modulation"]

@@ -140,11 +140,11 @@ def table_rows(ev: Evaluated, physics: dict) -> list[dict]:
     oracle, the laws, then each agent group's seeds followed by the group's row.
 
     Dissipative: the design cannot do positive work on the blades (the passive dampers, and
-    every actuated design when the physics is ``actuation="dissipative"``)."""
+    every actuated design when the physics is ``actuation="dissipative"`` or ``"brake"``)."""
     best = ev.best
     ref = best.band_peak
     ref_ms = _mean_square(best)
-    diss = physics.get("actuation") == "dissipative"
+    diss = physics.get("actuation") in ("dissipative", "brake")
     rows = [design_row(best, ref, ref_ms, True, damper_mass_kg=best.params["damper_mass_kg"])
             | {"name": "passive_optimum"}]
     rows += [design_row(fr, ref, ref_ms, True) for fr in ev.sweep]

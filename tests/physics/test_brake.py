@@ -1,6 +1,8 @@
 """The controllable brake on the wedge (``ScenarioParams(brake=BrakeParams())``, issue 21).
 
 Oracles:
+* Den Hartog (1931): the wedge as a radial oscillator on stuck faces, forced by the blades'
+  platforms, with the brake as its Coulomb element, against the exact non-stop amplitude;
 * released (zero clamp): the passive model, bit for bit, since the sliding brake's steps
   are discretised at the passive model's size and carry no force;
 * clamped hard on a damper that sticks on its faces (3 kg): the whole model is linear, with
@@ -23,17 +25,19 @@ import numpy as np
 import pytest
 
 from damper_env.physics import (
+    BeamParams,
     BrakeParams,
     DamperParams,
     ExcitationParams,
     ScenarioParams,
     advance,
     build_model,
+    cantilever_matrices,
     energy_ledger,
     excitation_array,
     initial_state,
 )
-from damper_env.physics.core import HIST_FIELDS, STICK
+from damper_env.physics.core import HIST_FIELDS, SLIP_NEG, SLIP_POS, STICK
 from damper_env.physics.state import brake_force
 
 F_RES = 23.5  # Hz
@@ -65,7 +69,7 @@ def test_stuck_brake_matches_the_frequency_domain_solution():
 
     Linear: (K_s + k_b e e' - w^2 M + i w (C_s + c_b e e')) X = F, with e the wedge's radial
     dof. Compared over 4 cycles of the steady state: the wedge's radial velocity amplitude,
-    the left tip's amplitude and the input work per cycle (pi Im(F . conj X)), each within 1 %.
+    the left tip's amplitude and the input work per cycle (pi Im(F . conj X)), each within 0.5 %.
     """
     f = 25.0  # an integer number of substeps per cycle
     brake = BrakeParams()
@@ -103,9 +107,10 @@ def test_stuck_brake_matches_the_frequency_domain_solution():
     # the oracle can tell the brake apart: without it the wedge's radial velocity amplitude
     # differs by far more than the tolerance (the tips, held by the stiff faces, by 0.4 %)
     assert abs(abs(X_free[iv - model.n_dof]) / abs(X[iv - model.n_dof]) - 1.0) > 0.2
-    assert amp_vr == pytest.approx(w * abs(X[iv - model.n_dof]), rel=1e-2)
-    assert amp == pytest.approx(abs(X[it]), rel=1e-2)
-    assert w_in == pytest.approx(math.pi * np.imag(F @ np.conj(X)), rel=1e-2)
+    # measured: -0.065 %, -0.11 %, -0.10 %
+    assert amp_vr == pytest.approx(w * abs(X[iv - model.n_dof]), rel=5e-3)
+    assert amp == pytest.approx(abs(X[it]), rel=5e-3)
+    assert w_in == pytest.approx(math.pi * np.imag(F @ np.conj(X)), rel=5e-3)
 
 
 def _commands(kind: str, n_steps: int, fmax: float) -> np.ndarray:
@@ -184,3 +189,60 @@ def test_bad_brake_input():
         initial_state(model, -1.0)
     with pytest.raises(ValueError, match=r"brake_force: this model has no brake"):
         brake_force(build_model(ScenarioParams()), initial_state(build_model(ScenarioParams())))
+
+
+def _radial_coulomb_oscillator(r: float, friction_ratio: float = 0.2):
+    """The wedge as a force-excited Coulomb oscillator in its radial translation v.
+
+    Both faces stuck (mu = 2) with k_n = k_t = k, so each face is an isotropic spring k; no
+    dashpots. The blades are 1e4 times stiffer and move out of phase (interblade phase pi),
+    so their contact points move radially together by Y = -a psi_L (a the platform offset)
+    and tangentially apart, which leaves the wedge's tangential motion at rest. Then
+        m v'' + 2 k v + mu_b F_b sgn(v') = 2 k Y(t),
+    Den Hartog's oscillator with k_osc = 2 k, F0 = 2 k Y0 and F = mu_b F_b (the brake
+    anchored to the disc; its pre-slip mu_b F_b / k_b is 4e-9 m). 22.6 Hz natural frequency,
+    a low rotor speed so that the faces stay closed; the excitation level is set for F/F0
+    near ``friction_ratio`` (the oracle uses the measured Y0).
+    """
+    k, m, a, fb = 2016.0, 0.2, 0.025, 1.0
+    w = r * math.sqrt(2 * k / m)
+    beam = BeamParams(youngs_modulus=2.11e15, shear_modulus=8.1e14)
+    damper = DamperParams(mass=m, friction_coefficient=2.0, normal_stiffness=k, tangential_stiffness=k,
+                          platform_offset=a, contact_damping_ratio=0.0)
+    brake = BrakeParams(damping_ratio=0.0)
+    mb, kb, fvec = cantilever_matrices(beam, 6)
+    psi_unit = abs(np.linalg.solve(kb - w * w * mb, fvec)[1])  # the platform node's rotation per N/m
+    y0 = brake.friction_coefficient * fb / friction_ratio / (2 * k)
+    sc = ScenarioParams(beam=beam, damper=damper, brake=brake, excitation=ExcitationParams(
+        amplitude=y0 / (a * psi_unit), frequency=w / (2 * math.pi), interblade_phase=math.pi,
+        rotor_speed=2 * math.pi * 5.0))
+    return sc, k, a, fb
+
+
+@pytest.mark.parametrize("r, substep", [(0.7, 5e-4), (0.8, 5e-4), (1.5, 5e-4 / 8)])
+def test_brake_on_a_radial_oscillator_matches_den_hartog(r, substep):
+    """Measured: +0.30 %, +0.04 % at 0.5 ms (r = 0.7, 0.8); +0.16 % at r = 1.5 and 1/16 ms
+    (+0.88 % at 0.5 ms: first-order slip reversal timing, as for the faces)."""
+    from test_contact import den_hartog_amplitude
+
+    sc, k, a, fb = _radial_coulomb_oscillator(r)
+    model = build_model(sc, substep)
+    h = model.substep
+    f = sc.excitation.frequency
+    exc = excitation_array(f, sc.excitation.amplitude, 0.0, math.pi, 1)
+    st = initial_state(model, fb)
+    advance(model, st, fb, exc, int(300 / (f * h)))  # 300 cycles to the steady state
+    n = int(10 / (f * h))
+    y, v, brake_states = np.empty(n), np.empty(n), set()
+    lay = model.layout
+    for i in range(n):
+        advance(model, st, fb, exc, 1)
+        y[i] = -a * st[0, model.platform_dofs[1]]
+        v[i] = st[0, model.radial_dof]
+        brake_states.add(int(st[0, lay.brake_status]))
+    assert np.all(st[0, lay.status : lay.status + 2] == STICK)  # the faces held: a pure radial oscillator
+    assert brake_states <= {SLIP_POS, SLIP_NEG}  # non-stop
+    f0 = 2 * k * 0.5 * np.ptp(y)
+    friction = sc.brake.friction_coefficient * fb
+    x = 0.5 * np.ptp(v)
+    assert x == pytest.approx(f0 / (2 * k) * den_hartog_amplitude(r, friction / f0), rel=5e-3)
