@@ -151,6 +151,8 @@ def rollouts() -> dict[str, dict]:
         "cycle_stress": _single(ENV_CYCLE, 8, 8, _random, opts, stress_weight=1.0),
         "cycle_dissipative": _single(ENV_CYCLE, 5, 9, _random, opts, actuation="dissipative"),
         "cycle_passive": _single(ENV_CYCLE, 5, 10, _random, None, actuation="passive", damper_mass=0.15),
+        "1ms_brake": _single(ENV_1MS, 150, 14, _random, opts, actuation="brake"),  # issue 21
+        "cycle_brake": _single(ENV_CYCLE, 6, 15, _random, opts, actuation="brake"),
         "vector": _vector(100, 11),
         "vector_dissipative": _vector(30, 12, actuation="dissipative"),
         "sb3_adapter": _sb3(80, 13),
