@@ -78,6 +78,8 @@ def load(rel: str) -> dict:
 
 SUMMARY = "docs/results/summary.json"
 DISSIPATIVE = "docs/results/dissipative/summary.json"
+BRAKE = "docs/results/brake/summary.json"
+BRAKE_CONVERGENCE = "benchmarks/results_brake_convergence.json"
 VARIANTS = "benchmarks/results_variants.json"
 OTHER_GRID = "benchmarks/results_other_grid.json"
 CONVERGENCE = "benchmarks/results_dissipative_convergence.json"
@@ -225,6 +227,66 @@ def dissipative() -> str:
                   "actuator work per cycle at the peak (mJ)", "actuator mean power at the peak (W)"], rows)
 
 
+#: the brake's laws (``agents/tuned_laws_brake.json``): the force actuator's, with their loads
+#: as clamp forces, and two of its own
+BRAKE_LAWS = {
+    "constant_load": "constant clamp",
+    "clipped_optimal_brake": "clipped-optimal on–off clamp (measures v_r)",
+    "lyapunov_switching": "Lyapunov switching (on–off clamp)",
+    "homogeneous_friction": "homogeneous friction",
+    "synchronous_modulation": "synchronous clamp",
+    "twice_per_cycle": "twice-per-cycle clamp",
+    "stick_release": "stick–release",
+}
+
+
+def _iqm_cell(r) -> str:
+    lo, hi = r["vs_passive_optimum_pct_ci95"]
+    return (f"IQM {pct(r['vs_passive_optimum_pct_iqm'])} [{num(lo, 1, True)}, {num(hi, 1, True)}], worst seed "
+            f"{pct(max(r['vs_passive_optimum_pct_per_seed']))}")
+
+
+def brake() -> str:
+    c = rows_by_name(BRAKE)
+    p = c["passive_optimum"]
+    rows = [[f"passive optimum ({p['damper_mass_kg']:.2f} kg), the released brake",
+             f"{mm(p['band_peak_tip_amplitude_m'])} mm, {pct(p['vs_passive_optimum_pct'])}",
+             mj(p["actuator_work_per_cycle_at_peak_j"]), num(p["actuator_power_at_peak_w"], 0)]]
+    best_law = min(BRAKE_LAWS, key=lambda n: c[n]["vs_passive_optimum_pct"])
+    for name, label in [("scheduled_oracle", "scheduled constant-clamp oracle (best per frequency)"),
+                        *BRAKE_LAWS.items()]:
+        r = c[name]
+        rows.append([label, bold(pct(r["vs_passive_optimum_pct"]), name == best_law),
+                     mj(r["actuator_work_per_cycle_at_peak_j"]), num(r["actuator_power_at_peak_w"], 1)])
+    s, u = c["sac"], c["untrained_sac"]
+    rows.append([f"SAC, per-cycle env, 40k decisions, {s['n_models']} seeds", _iqm_cell(s),
+                 f"{mj(s['actuator_work_per_cycle_at_peak_j'])} (mean)", num(s["actuator_power_at_peak_w"], 1)])
+    rows.append(["its untrained networks", _iqm_cell(u), mj(u["actuator_work_per_cycle_at_peak_j"]),
+                 num(u["actuator_power_at_peak_w"], 1)])
+    return table(["controller (tuned or trained with the brake)", "band peak vs passive optimum",
+                  "brake work per cycle at the peak (mJ)", "brake mean power at the peak (W)"], rows)
+
+
+def brake_per_seed() -> str:
+    c = rows_by_name(BRAKE)
+    s, u = c["sac"], c["untrained_sac"]
+    return table(["seed"] + [str(i) for i in range(len(s["vs_passive_optimum_pct_per_seed"]))],
+                 [["SAC, trained"] + [num(x, 1, True) for x in s["vs_passive_optimum_pct_per_seed"]],
+                  ["untrained"] + [num(x, 1, True) for x in u["vs_passive_optimum_pct_per_seed"]]])
+
+
+def brake_convergence() -> str:
+    g = load(BRAKE_CONVERGENCE)["convergence"]
+    labels = {"constant": "constant clamp 0.3 F_b,max", "onoff_2x": "on–off clamp at 2× the frequency",
+              "random": "random clamps, new every 1 ms"}
+    steps = [r["substep_ms"] for r in g["constant"]]
+    head = ["command: tip amplitude (mm) / brake dissipation per cycle (mJ)"] + [
+        bold(f"{h:g} ms (used)", True) if h == 0.5 else f"{h:g} ms" for h in steps]
+    rows = [[labels[k]] + [f"{num(r['tip_amplitude_mm'], 4)} / {num(r['brake_mj_per_cycle'], 2)}" for r in g[k]]
+            for k in labels]
+    return table(head, rows)
+
+
 def modes() -> str:
     f, d = rows_by_name(SUMMARY), rows_by_name(DISSIPATIVE)
 
@@ -242,7 +304,13 @@ def modes() -> str:
     rows = [["best tuned law", law_cell(f, True), law_cell(d, False)],
             ["SAC, per-cycle env, 40k (IQM)", sac_cell(f["sac"], "the default reward"),
              sac_cell(d["sac"], "tip-only reward")]]
-    return table(["", 'force actuator (`"semi-active"`)', "strictly dissipative"], rows)
+    b = rows_by_name(BRAKE)
+    n = min(BRAKE_LAWS, key=lambda k: b[k]["vs_passive_optimum_pct"])
+    rows[0].append(f"{BRAKE_LAWS[n]}, {pct(b[n]['vs_passive_optimum_pct'])}, "
+                   f"{mj(b[n]['actuator_work_per_cycle_at_peak_j'], True)} mJ ({num(b[n]['actuator_power_at_peak_w'], 1, True)} W)")
+    rows[1].append(sac_cell(b["sac"], "the default reward"))
+    return table(["", 'force actuator (`"semi-active"`)', 'strictly dissipative (`"dissipative"`, cannot stick)',
+                  'the brake (`"brake"`, sticks)'], rows)
 
 
 def convergence() -> str:
@@ -595,6 +663,9 @@ TABLES = {
     "dissipative": dissipative,
     "modes": modes,
     "dissipative-convergence": convergence,
+    "brake": brake,
+    "brake-per-seed": brake_per_seed,
+    "brake-convergence": brake_convergence,
     "passive-sweep": passive_sweep,
     "physics": physics,
     "env": env,
@@ -619,7 +690,10 @@ SOURCES = {
     "agents": [SUMMARY, VARIANTS],
     "other-grid": [OTHER_GRID],
     "dissipative": [DISSIPATIVE],
-    "modes": [SUMMARY, DISSIPATIVE],
+    "modes": [SUMMARY, DISSIPATIVE, BRAKE],
+    "brake": [BRAKE],
+    "brake-per-seed": [BRAKE],
+    "brake-convergence": [BRAKE_CONVERGENCE],
     "dissipative-convergence": [CONVERGENCE],
     "passive-sweep": [SUMMARY],
     "physics": [PHYSICS],
