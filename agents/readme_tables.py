@@ -198,12 +198,17 @@ def other_grid() -> str:
                   "difference (points)"], rows)
 
 
+def _passive_row(c: dict, label: str = "") -> list[str]:
+    """The passive optimum's row of a mode's table: mass, band peak, work and power."""
+    p = c["passive_optimum"]
+    return [f"passive optimum ({p['damper_mass_kg']:.2f} kg){label}",
+            f"{mm(p['band_peak_tip_amplitude_m'])} mm, {pct(p['vs_passive_optimum_pct'])}",
+            mj(p["actuator_work_per_cycle_at_peak_j"]), num(p["actuator_power_at_peak_w"], 0)]
+
+
 def dissipative() -> str:
     c = rows_by_name(DISSIPATIVE)
-    p = c["passive_optimum"]
-    rows = [[f"passive optimum ({p['damper_mass_kg']:.2f} kg)",
-             f"{mm(p['band_peak_tip_amplitude_m'])} mm, {pct(p['vs_passive_optimum_pct'])}",
-             mj(p["actuator_work_per_cycle_at_peak_j"]), num(p["actuator_power_at_peak_w"], 0)]]
+    rows = [_passive_row(c)]
     best_law = min(LAWS, key=lambda n: c[n]["vs_passive_optimum_pct"])
     labels = [("scheduled_oracle", "scheduled constant-command oracle"),
               ("lyapunov_switching", "Lyapunov switching"), ("homogeneous_friction", "modulated homogeneous friction"),
@@ -248,10 +253,7 @@ def _iqm_cell(r) -> str:
 
 def brake() -> str:
     c = rows_by_name(BRAKE)
-    p = c["passive_optimum"]
-    rows = [[f"passive optimum ({p['damper_mass_kg']:.2f} kg), the released brake",
-             f"{mm(p['band_peak_tip_amplitude_m'])} mm, {pct(p['vs_passive_optimum_pct'])}",
-             mj(p["actuator_work_per_cycle_at_peak_j"]), num(p["actuator_power_at_peak_w"], 0)]]
+    rows = [_passive_row(c, ", the released brake")]
     best_law = min(BRAKE_LAWS, key=lambda n: c[n]["vs_passive_optimum_pct"])
     for name, label in [("scheduled_oracle", "scheduled constant-clamp oracle (best per frequency)"),
                         *BRAKE_LAWS.items()]:

@@ -20,6 +20,7 @@ from ..physics.scenario import (
     frequency_range,
     max_excitation_amplitude,
     passive_load,
+    replace_group,
 )
 from .contexts import ContextSpec, check_context, make_contexts
 
@@ -273,13 +274,7 @@ def _brake_overrides(physics, actuation: str):
     val = physics["brake"]
     if actuation != "brake":
         raise ValueError(f"physics['brake']={val!r} needs actuation='brake', got {actuation!r}")
-    if not isinstance(val, dict):
-        raise TypeError(f"physics['brake']={val!r} must be a dict, got {type(val).__name__}")
-    names = {f.name for f in dataclasses.fields(BrakeParams)}
-    for k in val:
-        if k not in names:
-            raise TypeError(f"unknown physics parameter brake.{k}; known: {sorted(names)}")
-    return rest, BrakeParams(**val)
+    return rest, replace_group("brake", BrakeParams(), val)
 
 
 def _check_feedforward(ff, max_load: float, actuation: str):

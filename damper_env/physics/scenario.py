@@ -12,7 +12,7 @@ import math
 from .params import GRAVITY, ScenarioParams
 
 __all__ = ["PHYSICS_GROUPS", "OVERRIDE_KEYS", "MAX_STATIC_DEFLECTION", "FREQ_BOUND", "apply_overrides",
-           "max_excitation_amplitude", "frequency_range", "passive_load"]
+           "max_excitation_amplitude", "frequency_range", "passive_load", "replace_group"]
 
 #: parameter groups of ``ScenarioParams`` that ``physics={group: {name: value}}`` overrides
 PHYSICS_GROUPS = ("beam", "damper", "excitation", "actuator")
@@ -24,6 +24,18 @@ MAX_STATIC_DEFLECTION = 1.0 / 250.0
 #: bound of the scaled excitation frequency (band mapped to [-1, 1]); accepted frequencies
 #: lie within the band's centre +- FREQ_BOUND half-widths
 FREQ_BOUND = 50.0
+
+
+def replace_group(key: str, group, val, error: type[Exception] = TypeError):
+    """``group`` (a parameter dataclass) with the overrides ``val`` (``physics[key]``, a dict
+    of its field names); a malformed one raises ``error`` naming it."""
+    if not isinstance(val, dict):
+        raise error(f"physics[{key!r}]={val!r} must be a dict, got {type(val).__name__}")
+    names = {f.name for f in dataclasses.fields(group)}
+    for k in val:
+        if k not in names:
+            raise error(f"unknown physics parameter {key}.{k}; known: {sorted(names)}")
+    return dataclasses.replace(group, **val)
 
 
 def apply_overrides(sc: ScenarioParams, physics: dict | None, error: type[Exception] = TypeError) -> ScenarioParams:
@@ -39,18 +51,11 @@ def apply_overrides(sc: ScenarioParams, physics: dict | None, error: type[Except
     top = {}
     for key, val in physics.items():
         if key in PHYSICS_GROUPS:
-            group = getattr(sc, key)
-            if not isinstance(val, dict):
-                raise error(f"physics[{key!r}]={val!r} must be a dict, got {type(val).__name__}")
-            names = {f.name for f in dataclasses.fields(group)}
-            for k in val:
-                if k not in names:
-                    raise error(f"unknown physics parameter {key}.{k}; known: {sorted(names)}")
-            if key == "damper" and "mass" in val:
+            if key == "damper" and isinstance(val, dict) and "mass" in val:
                 raise error(
                     f"physics['damper']['mass']={val['mass']!r} is not an override: set the mass with damper_mass"
                 )
-            top[key] = dataclasses.replace(group, **val)
+            top[key] = replace_group(key, getattr(sc, key), val, error)
         elif key in OVERRIDE_KEYS:
             top[key] = val
         else:
