@@ -50,6 +50,11 @@ HISTORY_KEYS = ("time_history", "tip_history", "root_stress_history", "radial_lo
 #: the histories that ``actuation="brake"`` adds: the wedge's force on the brake (N) and the
 #: brake's status (1 stick, 2 slip+, 3 slip-); there ``load_command_history`` is the clamp command
 BRAKE_HISTORY_KEYS = ("brake_force_history", "brake_state_history")
+
+
+def _brake_histories(meas: np.ndarray) -> dict:
+    """The brake's histories (``BRAKE_HISTORY_KEYS``) of measurement rows (..., len(MEAS))."""
+    return dict(zip(BRAKE_HISTORY_KEYS, (meas[..., MEAS.brake_force].copy(), meas[..., MEAS.brake_status].copy())))
 #: measurement columns the compiled features read: time, tips L/R, platform gap, phase sin, cos
 _FEATURE_COLS = np.array([MEAS.time, MEAS.tips.start, MEAS.tips.start + 1, MEAS.relative_displacement,
                           MEAS.phase_sin, MEAS.phase_cos], dtype=np.int64)
@@ -337,8 +342,7 @@ class CycleBatch:
             "radial_load_history": meas[i, :m, MEAS.radial_load].copy(),
             "load_command_history": cmds[i, :m].copy() if sim.semi_active else np.full(m, sim.passive_load(i)),
             "friction_force_history": meas[i, :m, MEAS.friction].copy(),
-            **({"brake_force_history": meas[i, :m, MEAS.brake_force].copy(),
-                "brake_state_history": meas[i, :m, MEAS.brake_status].copy()} if sim.brake else {}),
+            **(_brake_histories(meas[i, :m]) if sim.brake else {}),
         }
 
     def batch_histories(self) -> dict:
@@ -362,8 +366,7 @@ class CycleBatch:
             "radial_load_history": m[:, :, MEAS.radial_load].copy(),
             "load_command_history": cmd,
             "friction_force_history": m[:, :, MEAS.friction].copy(),
-            **({"brake_force_history": m[:, :, MEAS.brake_force].copy(),
-                "brake_state_history": m[:, :, MEAS.brake_status].copy()} if sim.brake else {}),
+            **(_brake_histories(m) if sim.brake else {}),
         }
         for v in out.values():
             v[pad] = np.nan
