@@ -30,6 +30,12 @@ def build_model(algo: str, venv, seed: int, hp: dict, device: str = "cpu", tenso
         from ..asymmetric import AsymmetricSACPolicy
 
         policy = AsymmetricSACPolicy
+    elif policy == "ResidualMlpPolicy":  # agents.residual: starts at the zero action, actor held at first
+        if algo != "sac":
+            raise ConfigError(f"policy {policy!r} is SAC's; got algo {algo!r}")
+        from ..residual import ResidualSACPolicy
+
+        policy = ResidualSACPolicy
     try:
         return cls(policy, venv, seed=seed, device=device, tensorboard_log=tensorboard_log,
                    verbose=0, **kw)
