@@ -19,6 +19,7 @@ import re
 import sys
 from functools import cache
 from pathlib import Path
+from statistics import median
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
@@ -99,6 +100,7 @@ SPLIT = "benchmarks/results_training_split.json"
 PILOTS = "benchmarks/results_envelope_pilots.json"
 PILOTS23 = "benchmarks/results_learning_pilots.json"
 MISMATCH = "benchmarks/results_objective_mismatch.json"
+NOISE = "benchmarks/results_exploration_noise.json"
 
 
 def rows_by_name(rel: str) -> dict:
@@ -469,7 +471,13 @@ def learning_pilots() -> str:
     lookup = load(LOOKUP)["grids"]["evaluation"]["nearest"]["vs_passive_reference_pct"]
     names = {"residual_envelope": "residual on the table, across the envelope",
              "residual_nominal": "residual on the table, nominal point",
-             "maxblade_nominal": "reward_blades=\"max\", nominal point"}
+             "maxblade_nominal": "reward_blades=\"max\", nominal point",
+             "lowentropy_nominal": "target entropy −20, nominal point",
+             "lowentropy_residual_nominal": "residual on the table, target entropy −20, nominal point",
+             "rpl_residual_nominal": "residual on the table, started at it, critic first (ResidualMlpPolicy), "
+                                     "target entropy −20, nominal point",
+             "rplmax_residual_nominal": "the same with reward_blades=\"max\"",
+             "rplmaxslow_residual_nominal": "the same with reward_blades=\"max\", the actor's learning rate ÷ 10"}
     rows = []
     for r in d["runs"].values():
         if "contexts" in r:
@@ -492,6 +500,30 @@ def learning_pilots() -> str:
                   "interpolation contexts, mean: the pilot", "the table alone", "plain SAC, same seed",
                   "the pilot, worst context", "return on its 8 evaluation episodes, its reward: passive / table / "
                   "the pilot / plain SAC"], rows)
+
+
+def exploration_noise() -> str:
+    d = load(NOISE)
+    sig = [f"{s:g}" for s in d["sigmas"]]
+    rows, sac = [], []
+    for r in d["rows"]:
+        if r["label"].startswith("SAC nominal-only run"):
+            sac.append(r)
+            continue
+        rows.append(_noise_row(r["label"], [r["noise"][s]["mean_return"] for s in sig],
+                               r.get("own_sampling_mean_return"), r.get("actor_std_median")))
+    if sac:
+        med = [median(r["noise"][s]["mean_return"] for r in sac) for s in sig]
+        own = median(r["own_sampling_mean_return"] for r in sac)
+        std = [median(col) for col in zip(*(r["actor_std_median"] for r in sac))]
+        rows.insert(2, _noise_row(f"SAC, nominal-only run: median of {len(sac)} seeds", med, own, std))
+    return table(["policy (its env's reward)", *(f"σ = {s}" for s in sig), "its own sampling",
+                  "its actor's σ, median per action entry (mean, 1× cos, 1× sin, 2× cos, 2× sin)"], rows)
+
+
+def _noise_row(label, means, own, std) -> list[str]:
+    return [label, *(num(m, 1) for m in means), "–" if own is None else num(own, 1),
+            "–" if std is None else ", ".join(num(x, 3) for x in std)]
 
 
 def objective_mismatch() -> str:
@@ -678,6 +710,7 @@ TABLES = {
     "context-oracle": context_oracle,
     "learning-pilots": learning_pilots,
     "objective-mismatch": objective_mismatch,
+    "exploration-noise": exploration_noise,
     "evaluate-screen": evaluate_screen,
 }
 
@@ -707,6 +740,7 @@ SOURCES = {
     "context-oracle": [CONTEXT_ORACLE],
     "learning-pilots": [PILOTS23, LOOKUP],
     "objective-mismatch": [MISMATCH],
+    "exploration-noise": [NOISE],
     "evaluate-screen": [SCREEN],
 }
 

@@ -13,10 +13,15 @@ zero and trains the critic first. ``ResidualSACPolicy``:
   observation, and its log standard deviation is ``log(initial_std)`` everywhere;
 * ``actor_delay``: the actor's optimizer skips its first ``actor_delay`` steps (one per
   gradient step of SAC), so the actor stays at that start while the critic learns from the
-  replay buffer. The count restarts when a saved model is loaded and trained further.
+  replay buffer. The count restarts when a saved model is loaded and trained further;
+* ``actor_lr_scale``: the actor's steps use the learning rate times this factor (SB3 gives
+  actor and critic one rate). Adam's step is about the learning rate whatever the size of
+  the gradient, so near an optimum, where the critic's action gradient is small and noisy,
+  the actor still moves at full speed; a smaller factor slows that drift.
 
 In the YAML or ``--hyperparams``: ``policy: 'ResidualMlpPolicy'`` and
-``policy_kwargs: "dict(initial_std=0.02, actor_delay=5000, net_arch=[64, 64])"``.
+``policy_kwargs: "dict(initial_std=0.02, actor_delay=5000, net_arch=[64, 64])"``; with the
+default run's asymmetric critic, add ``actor_hidden_dims=4``.
 """
 
 from __future__ import annotations
@@ -24,22 +29,33 @@ from __future__ import annotations
 import math
 
 import torch as th
-from stable_baselines3.sac.policies import Actor, SACPolicy
+from stable_baselines3.sac.policies import Actor
+
+from .asymmetric import AsymmetricSACPolicy
 
 __all__ = ["ResidualSACPolicy"]
 
 
-class ResidualSACPolicy(SACPolicy):
-    """SAC's MLP policy started at the zero action with a small spread, its actor held for a while."""
+class ResidualSACPolicy(AsymmetricSACPolicy):
+    """SAC's MLP policy started at the zero action with a small spread, its actor held for a while.
 
-    def __init__(self, *args, initial_std: float = 0.02, actor_delay: int = 0, **kwargs):
+    It is an :class:`~agents.asymmetric.AsymmetricSACPolicy`: ``actor_hidden_dims`` (0 by
+    default: the actor reads the whole observation) hides the observation's tail from the actor.
+    """
+
+    def __init__(self, *args, initial_std: float = 0.02, actor_delay: int = 0, actor_lr_scale: float = 1.0,
+                 actor_hidden_dims: int = 0, **kwargs):
         if not (isinstance(initial_std, (int, float)) and not isinstance(initial_std, bool)
                 and math.isfinite(initial_std) and initial_std > 0):
             raise ValueError(f"initial_std={initial_std!r} must be a finite number > 0")
         if not (isinstance(actor_delay, int) and not isinstance(actor_delay, bool) and actor_delay >= 0):
             raise ValueError(f"actor_delay={actor_delay!r} must be an int >= 0 (gradient steps)")
+        if not (isinstance(actor_lr_scale, (int, float)) and not isinstance(actor_lr_scale, bool)
+                and math.isfinite(actor_lr_scale) and actor_lr_scale > 0):
+            raise ValueError(f"actor_lr_scale={actor_lr_scale!r} must be a finite number > 0")
         self.initial_std, self.actor_delay, self.actor_steps_held = float(initial_std), actor_delay, 0
-        super().__init__(*args, **kwargs)
+        self.actor_lr_scale = float(actor_lr_scale)
+        super().__init__(*args, actor_hidden_dims=actor_hidden_dims, **kwargs)
 
     def make_actor(self, features_extractor=None) -> Actor:
         actor = super().make_actor(features_extractor)
@@ -61,11 +77,20 @@ class ResidualSACPolicy(SACPolicy):
             if self.actor_steps_held < self.actor_delay:
                 self.actor_steps_held += 1
                 return None
-            return step(*args, **kwargs)
+            if self.actor_lr_scale == 1.0:
+                return step(*args, **kwargs)
+            rates = [g["lr"] for g in opt.param_groups]
+            for g in opt.param_groups:
+                g["lr"] *= self.actor_lr_scale
+            try:
+                return step(*args, **kwargs)
+            finally:
+                for g, lr in zip(opt.param_groups, rates):
+                    g["lr"] = lr
 
         opt.step = held_step
 
     def _get_constructor_parameters(self) -> dict:
         data = super()._get_constructor_parameters()
-        data.update(initial_std=self.initial_std, actor_delay=self.actor_delay)
+        data.update(initial_std=self.initial_std, actor_delay=self.actor_delay, actor_lr_scale=self.actor_lr_scale)
         return data

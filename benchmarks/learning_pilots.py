@@ -10,7 +10,16 @@ the commands); its name says which:
   is the ``optimal_schedule_table`` controller;
 * ``residual_nominal_seed*``: the nominal-only variant plus the table, 40k decisions;
 * ``maxblade_nominal_seed*``: the nominal-only variant with ``reward_blades="max"``: the reward
-  counts the larger blade, as the band peak does.
+  counts the larger blade, as the band peak does;
+* ``lowentropy_nominal_seed*`` and ``lowentropy_residual_nominal_seed*``: the nominal-only
+  variant, plain and with the table, with SAC's target entropy at -20 instead of -5 (minus the
+  action's size): a policy about twenty times less spread;
+* ``rpl_residual_nominal_seed*``: residual policy learning proper (``agents.residual``:
+  ``ResidualMlpPolicy``, the zero residual at the start with a spread of 0.02, the actor held
+  for the first 5000 gradient steps while the critic learns; target entropy -20), with the
+  default reward; ``rplmax_residual_nominal_seed*``: the same with ``reward_blades="max"``;
+  ``rplmaxslow_residual_nominal_seed*``: that with the actor's learning rate a tenth of the
+  critic's (``actor_lr_scale=0.1``).
 
 For each model:
 

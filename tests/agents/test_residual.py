@@ -55,7 +55,38 @@ def test_save_load_keeps_its_arguments(tmp_path):
 @pytest.mark.parametrize(("kw", "match"), [({"initial_std": 0.0}, r"initial_std=0.0 must be a finite number > 0"),
                                            ({"initial_std": "0.1"}, r"initial_std='0.1' must be a finite number"),
                                            ({"actor_delay": -1}, r"actor_delay=-1 must be an int >= 0"),
-                                           ({"actor_delay": True}, r"actor_delay=True must be an int >= 0")])
+                                           ({"actor_delay": True}, r"actor_delay=True must be an int >= 0"),
+                                           ({"actor_lr_scale": float("nan")},
+                                            r"actor_lr_scale=nan must be a finite number > 0")])
 def test_bad_arguments_raise_naming_them(kw, match):
     with pytest.raises(ValueError, match=match):
         _model(**kw)
+
+
+def test_with_the_asymmetric_critic_the_actor_ignores_the_context():
+    from stable_baselines3 import SAC
+
+    env = gym.make(damper_env.CYCLE_ENV_ID, contexts="envelope", observe_context=True, feedforward="lookup")
+    model = SAC(ResidualSACPolicy, env, policy_kwargs={"actor_hidden_dims": 4, "net_arch": [16, 16]},
+                learning_starts=4, batch_size=4, seed=0, device="cpu")
+    model.learn(8)  # past the start, so that the actor is no longer zero
+    rng = np.random.default_rng(1)
+    obs = rng.uniform(-1, 1, (4, model.observation_space.shape[0])).astype(np.float32)
+    other = obs.copy()
+    other[:, -4:] = rng.uniform(-1, 1, (4, 4))
+    a = model.predict(obs, deterministic=True)[0]
+    np.testing.assert_array_equal(a, model.predict(other, deterministic=True)[0])
+    assert np.any(a != 0.0)
+
+
+def test_actor_lr_scale_scales_the_actors_first_adam_step():
+    """Adam's first step moves each parameter by lr * sign(grad) (to its eps): the scale shows."""
+    steps = []
+    for scale in (1.0, 0.1):
+        model = _model(actor_lr_scale=scale)
+        before = [p.detach().clone() for p in model.policy.actor.parameters()]
+        model.learn(8 + 1)  # one gradient step
+        moved = torch.cat([(p - b).abs().flatten() for p, b in zip(model.policy.actor.parameters(), before)])
+        steps.append(moved.max().item())
+        assert model.policy.actor.optimizer.param_groups[0]["lr"] == 3e-4  # SAC's default, restored after the step
+    np.testing.assert_allclose(steps, [3e-4, 3e-5], rtol=1e-2)  # float32 parameters of order 0.1
