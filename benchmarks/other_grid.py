@@ -1,8 +1,11 @@
 """The default run's ten final models on a frequency grid of their own.
 
     python benchmarks/other_grid.py [--out benchmarks/results_other_grid.json]
+    python benchmarks/other_grid.py --models "docs/results/models_brake/sac_seed*" \
+        --summary docs/results/brake/summary.json --out benchmarks/results_other_grid_brake.json
 
-What it runs: every ``docs/results/models/sac_seed*/model.zip`` on 47 frequencies, 22.05 to
+What it runs: every ``docs/results/models/sac_seed*/model.zip`` (or the run folders of
+``--models``, each in the physics and actuation of its ``config.yml``) on 47 frequencies, 22.05 to
 28.95 Hz in 0.15 Hz steps (offset by 0.05 Hz from the evaluation grid, so no frequency is
 shared with it), with another start-phase seed (``EvalSettings(seed=777)``; the evaluation
 uses 12345), 3 s runs measured over the last second as in ``evaluate.py``. The reference
@@ -10,7 +13,7 @@ is recomputed on that grid, but only from the passive dampers of 0.15, 0.2 and 0
 (the optimum and its neighbours on the evaluation grid), not from the full 0.1-0.5 kg
 sweep; each model's band peak is given against the best of the three. For comparison the
 file also holds each seed's figure on the evaluation grid, read from
-``docs/results/summary.json`` (not recomputed). Prints one line and writes the JSON.
+``docs/results/summary.json`` (or ``--summary``; not recomputed). Prints one line and writes the JSON.
 """
 
 from __future__ import annotations
@@ -41,6 +44,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_other_grid.json"),
                     help="where to write the JSON (default: %(default)s)")
+    ap.add_argument("--models", default=MODELS, help="glob of run folders named sac_seedN (default: %(default)s)")
+    ap.add_argument("--summary", default="docs/results/summary.json",
+                    help="the evaluate.py summary.json of those models on the evaluation grid (default: %(default)s)")
     args = ap.parse_args(argv)
     t0 = time.time()
     torch.set_num_threads(1)
@@ -51,9 +57,11 @@ def main(argv=None):
     best_mass = min(passive, key=passive.get)
     ref = passive[best_mass]
     evaluation = {c["name"]: c["vs_passive_optimum_pct"]
-                  for c in json.loads((ROOT / "docs/results/summary.json").read_text())["controllers"]}
+                  for c in json.loads((ROOT / args.summary).read_text())["controllers"]}
     seeds, other, on_eval, peaks, models = [], [], [], [], []
-    runs = sorted(glob.glob(str(ROOT / MODELS)), key=lambda d: int(d.rsplit("sac_seed", 1)[1]))
+    runs = sorted(glob.glob(str(ROOT / args.models)), key=lambda d: int(d.rsplit("sac_seed", 1)[1]))
+    if not runs:
+        raise SystemExit(f"error: --models {args.models!r} matches no run folder")
     for d in runs:
         seed = int(d.rsplit("sac_seed", 1)[1])
         fr = evaluate_model(d + "/model.zip", f, b, st, "x")
@@ -65,8 +73,8 @@ def main(argv=None):
     s_other, s_eval = evaluate.iqm_summary(other), evaluate.iqm_summary(on_eval)
     diff = [a - e for a, e in zip(other, on_eval)]
     out = {
-        "what": "the default run's final models on another grid, against the best of the passive dampers in "
-                "passive_band_peak_m re-run on that grid; evaluation_grid_pct is read from docs/results/summary.json",
+        "what": "a run's final models on another grid, against the best of the passive dampers in "
+                f"passive_band_peak_m re-run on that grid; evaluation_grid_pct is read from {args.summary}",
         "frequencies_hz": f.tolist(),
         "start_phase_seed": SEED,
         "duration_s": st.duration,
