@@ -36,6 +36,12 @@ from .asymmetric import AsymmetricSACPolicy
 __all__ = ["ResidualSACPolicy"]
 
 
+def _positive(name: str, value) -> float:
+    if not (isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{name}={value!r} must be a finite number > 0")
+    return float(value)
+
+
 class ResidualSACPolicy(AsymmetricSACPolicy):
     """SAC's MLP policy started at the zero action with a small spread, its actor held for a while.
 
@@ -45,16 +51,10 @@ class ResidualSACPolicy(AsymmetricSACPolicy):
 
     def __init__(self, *args, initial_std: float = 0.02, actor_delay: int = 0, actor_lr_scale: float = 1.0,
                  actor_hidden_dims: int = 0, **kwargs):
-        if not (isinstance(initial_std, (int, float)) and not isinstance(initial_std, bool)
-                and math.isfinite(initial_std) and initial_std > 0):
-            raise ValueError(f"initial_std={initial_std!r} must be a finite number > 0")
         if not (isinstance(actor_delay, int) and not isinstance(actor_delay, bool) and actor_delay >= 0):
             raise ValueError(f"actor_delay={actor_delay!r} must be an int >= 0 (gradient steps)")
-        if not (isinstance(actor_lr_scale, (int, float)) and not isinstance(actor_lr_scale, bool)
-                and math.isfinite(actor_lr_scale) and actor_lr_scale > 0):
-            raise ValueError(f"actor_lr_scale={actor_lr_scale!r} must be a finite number > 0")
-        self.initial_std, self.actor_delay, self.actor_steps_held = float(initial_std), actor_delay, 0
-        self.actor_lr_scale = float(actor_lr_scale)
+        self.initial_std, self.actor_delay, self.actor_steps_held = _positive("initial_std", initial_std), actor_delay, 0
+        self.actor_lr_scale = _positive("actor_lr_scale", actor_lr_scale)
         super().__init__(*args, actor_hidden_dims=actor_hidden_dims, **kwargs)
 
     def make_actor(self, features_extractor=None) -> Actor:

@@ -39,20 +39,19 @@ sys.path.insert(0, str(ROOT))
 SIGMAS = (0.0, 0.03, 0.1, 0.2, 0.3)
 NOISE_SEEDS = 3
 EPISODES = 8
-#: the nominal-only run's env arguments (README, Results), whose seed-0 evaluation episodes are used
-NOMINAL_KWARGS = {"resonance_fraction": 0.5, "stress_weight": 1.0, "contexts": None,
-                  "reward_normalization": None, "observe_context": False}
+MODELS = ROOT / "docs" / "results" / "models"
+#: the env arguments of the nominal-only run (its config.yml), whose seed-0 evaluation episodes are used
+NOMINAL_KWARGS = yaml.safe_load((MODELS / "sac_seed0" / "config.yml").read_text())["env_kwargs"]
 
 
 class Noisy:
     """A policy's deterministic action, pushed back through atanh, plus N(0, sigma^2), squashed."""
 
-    def __init__(self, base, sigma: float, seed: int, n_act: int):
-        self.base, self.sigma, self.rng, self.n_act = base, sigma, np.random.default_rng(seed), n_act
+    def __init__(self, base, sigma: float, seed: int):
+        self.base, self.sigma, self.rng = base, sigma, np.random.default_rng(seed)
 
     def predict(self, obs, state=None, episode_start=None, deterministic=True):
-        a = (np.zeros((len(obs), self.n_act)) if self.base is None
-             else self.base.predict(obs, deterministic=True)[0])
+        a = self.base.predict(obs, deterministic=True)[0]
         u = np.arctanh(np.clip(a, -1.0 + 1e-6, 1.0 - 1e-6))
         return np.tanh(u + self.sigma * self.rng.standard_normal(u.shape)), None
 
@@ -63,6 +62,7 @@ def _row(args) -> dict:
     from stable_baselines3.common.evaluation import evaluate_policy
 
     from agents import training
+    from agents.policies import ConstantPolicy
 
     torch.set_num_threads(1)
     label, path, kwargs = args
@@ -77,10 +77,10 @@ def _row(args) -> dict:
                                      warn=False)[0])
 
     model = None if path is None else SAC.load(path, device="cpu")
-    n_act = venv().action_space.shape[0]
+    base = model if model is not None else ConstantPolicy(np.zeros(venv().action_space.shape[0]))  # the table
     out = {"label": label, "model": path, "env_kwargs": kwargs, "noise": {}}
     for s in SIGMAS:
-        reps = [ret(Noisy(model, s, k, n_act)) for k in range(1 if s == 0 else NOISE_SEEDS)]
+        reps = [ret(Noisy(base, s, k)) for k in range(1 if s == 0 else NOISE_SEEDS)]
         out["noise"][f"{s:g}"] = {"mean_return": float(np.mean(reps)), "returns": reps}
     if model is not None:
         out["own_sampling_returns"] = [ret(_Seeded(model, k), deterministic=False) for k in range(NOISE_SEEDS)]
@@ -122,7 +122,7 @@ def _jobs() -> list:
     jobs = [("lookup table (zero residual)", None, {**NOMINAL_KWARGS, "feedforward": "lookup"}),
             ("lookup table, reward_blades=max", None,
              {**NOMINAL_KWARGS, "feedforward": "lookup", "reward_blades": "max"})]
-    for p in sorted((ROOT / "docs" / "results" / "models").glob("sac_seed*/model.zip"),
+    for p in sorted(MODELS.glob("sac_seed*/model.zip"),
                     key=lambda p: int(p.parent.name.removeprefix("sac_seed"))):
         jobs.append((f"SAC nominal-only run, {p.parent.name}", str(p), NOMINAL_KWARGS))
     for p in sorted((ROOT / "docs" / "results" / "learning_pilots").glob("*/model.zip")):
