@@ -6,7 +6,9 @@ Measured (all in one run, the compared variants interleaved repeat by repeat so 
 machine load affects both alike; medians over the repeats):
 * single env: wall time per ``step`` of ``gymnasium.make("damper_env/SemiActiveDamper-v0")``
   (default kwargs and wrappers, random actions drawn before the timed loop, after one
-  reset) vs ``gymnasium.make("Pendulum-v1")``; 7 repeats of 2000 steps. Both envs are
+  reset) vs ``gymnasium.make("Pendulum-v1")``; 7 repeats of 2000 steps. In turn with them,
+  the physics of the step alone (the compiled advance-and-measure call the env binds once,
+  under the same actions' commands), so the rest of the step is the env's Python. Both envs are
   stepped past their time limit without a reset (``TimeLimit`` only keeps flagging
   ``truncated``), so no reset enters the timing.
 * vector env: env steps per second of the native ``DamperVectorEnv`` (one batched physics
@@ -62,17 +64,15 @@ def time_vector(env, actions) -> float:
     return actions.shape[0] * actions.shape[1] / dt
 
 
-def interleaved(run_a, run_b, repeats=REPEATS):
-    """Run two timings ``repeats`` times, alternating which goes first; (results_a, results_b)."""
-    ra, rb = [], []
+def interleaved(*runs, repeats=REPEATS):
+    """Run the timings ``runs`` ``repeats`` times, in turn, the first one first in even repeats
+    and last in odd ones; a list of results per run."""
+    out = [[] for _ in runs]
     for r in range(repeats):
-        if r % 2 == 0:
-            ra.append(run_a())
-            rb.append(run_b())
-        else:
-            rb.append(run_b())
-            ra.append(run_a())
-    return ra, rb
+        order = range(len(runs)) if r % 2 == 0 else reversed(range(len(runs)))
+        for i in order:
+            out[i].append(runs[i]())
+    return out
 
 
 def _actions(kind, rng, n_steps, n_envs=None):
@@ -96,10 +96,15 @@ def bench_single(rng, kind="random"):
     a_pend = [pend.action_space.sample() for _ in range(SINGLE_STEPS)]
     time_single(ours, a_ours[:200])  # warm up (JIT, caches)
     time_single(pend, a_pend[:200])
-    t_ours, t_pend = interleaved(lambda: time_single(ours, a_ours), lambda: time_single(pend, a_pend))
+    # the physics of a step alone: the compiled call the env binds once (``DamperSim._bound_call``,
+    # advance and measure), under the same actions' commands, written into the array it reads
+    sim = ours.unwrapped.sim
+    commands = [float(sim.command_from_action(min(1.0, max(-1.0, float(a[0]))))) for a in a_ours]
+    t_ours, t_pend, t_phys = interleaved(lambda: time_single(ours, a_ours), lambda: time_single(pend, a_pend),
+                                         lambda: time_physics(sim._call, sim.command, commands))
     ours.close()
     pend.close()
-    mo, mp = statistics.median(t_ours), statistics.median(t_pend)
+    mo, mp, mph = statistics.median(t_ours), statistics.median(t_pend), statistics.median(t_phys)
     return {
         "actions": kind,
         "steps_per_repeat": SINGLE_STEPS,
@@ -107,9 +112,21 @@ def bench_single(rng, kind="random"):
         "damper_us_per_step": mo * 1e6,
         "pendulum_us_per_step": mp * 1e6,
         "ratio_damper_over_pendulum": mo / mp,
+        "physics_us_per_step": mph * 1e6,
+        "physics_share": mph / mo,
         "damper_us_all": [t * 1e6 for t in t_ours],
         "pendulum_us_all": [t * 1e6 for t in t_pend],
+        "physics_us_all": [t * 1e6 for t in t_phys],
     }
+
+
+def time_physics(call, command: np.ndarray, commands: list) -> float:
+    """Wall seconds per step of the bound physics ``call()`` under ``commands`` (N, one per step)."""
+    t0 = time.perf_counter()
+    for c in commands:
+        command[0] = c
+        call()
+    return (time.perf_counter() - t0) / len(commands)
 
 
 def bench_vector(n, rng, kind="random"):
@@ -152,10 +169,11 @@ def main(argv=None):
     load1 = os.getloadavg()
 
     print(f"single-env step cost (gymnasium.make, median of {REPEATS} x {SINGLE_STEPS} steps)")
-    print(f"  {'actions':<8}{'damper us/step':>16}{'Pendulum us/step':>18}{'ratio':>8}")
+    print(f"  {'actions':<8}{'damper us/step':>16}{'Pendulum us/step':>18}{'ratio':>8}{'physics us':>12}{'share':>7}")
     for single in singles:
         print(f"  {single['actions']:<8}{single['damper_us_per_step']:>16.1f}{single['pendulum_us_per_step']:>18.1f}"
-              f"{single['ratio_damper_over_pendulum']:>8.2f}")
+              f"{single['ratio_damper_over_pendulum']:>8.2f}{single['physics_us_per_step']:>12.1f}"
+              f"{single['physics_share']:>7.2f}")
     print()
     print(f"vector throughput (env steps/s, median of {REPEATS} x {VEC_ENV_STEPS} env steps)")
     print(f"  {'actions':<8}{'num_envs':>8}{'native':>14}{'SyncVectorEnv':>16}{'native/sync':>13}")

@@ -236,7 +236,6 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
         self.observation_space = obs_space(self.cfg.privileged, self.cfg.contexts if self.cfg.observe_context else None)
         self.frequency_band = self.cfg.frequency_band
         self._renderer = None
-        self._a = np.zeros(1)
 
     @property
     def model(self) -> DamperModel:
@@ -257,17 +256,17 @@ class SemiActiveDamperEnv(RenderMixin, gym.Env):
         return self._observe(self.sim.reset_infos(row=0))
 
     def step(self, action):
-        self._a[0] = min(1.0, max(-1.0, scalar_action(action)))
+        a = min(1.0, max(-1.0, scalar_action(action)))
         sim = self.sim
-        msq = sim.step(self._a)
-        reward, vib, eff = sim.rewards(msq, self._a)
-        sim.last_action[0] = self._a[0]
+        msq = sim.step(a)
+        reward, vib, eff = sim.rewards(msq, a, row=0)
+        sim.last_action[0] = a
         obs, info = self._observe(sim.infos(msq, 0, reward_vibration=vib, reward_effort=eff))
-        return obs, float(reward[0]), False, False, info
+        return obs, reward, False, False, info
 
     def _observe(self, info: dict):
         """(observation, info) of the env now; draws a human frame."""
-        obs = self.sim.observation()[0]
+        obs = self.sim.observation(row=0)
         if self.render_mode == "human":
             self.render()
         return obs, info

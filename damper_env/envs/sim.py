@@ -120,8 +120,27 @@ def split_infos(batch: dict, n: int) -> list[dict]:
     return [dict(zip(keys, row)) for row in zip(*cols)]
 
 
-def _copy(a: np.ndarray) -> np.ndarray:
-    return a.copy()
+def step_rewards(amp_sq_left, amp_sq_right, action, last_action, effort_weight: float, weight=None):
+    """(reward, vibration term, effort term) of the 1 ms env (``SemiActiveDamperEnv``, Rewards)
+    from the step's squared tip amplitudes: one formula for floats (one env) and arrays (a
+    batch), the same operations in the same order either way."""
+    vib = (amp_sq_left + amp_sq_right) * (-0.5 / TIP_REF**2)  # A_L^2 + A_R^2
+    if weight is not None:
+        vib = vib * weight
+    if effort_weight == 0.0:
+        return vib, vib, (0.0 if isinstance(vib, float) else np.zeros(vib.shape[0]))
+    eff = -effort_weight * (action - last_action) ** 2
+    return vib + eff, vib, eff
+
+
+def _column_of(m: np.ndarray):
+    """one(j): a copy of column j of the batch's measurements ``m``."""
+    return lambda j: m[:, j].copy()
+
+
+def _columns_of(m: np.ndarray):
+    """two(pair): a copy of the columns ``pair`` (a slice) of ``m``."""
+    return lambda pair: m[:, pair].copy()
 
 
 def _statics(model: DamperModel) -> np.ndarray:
@@ -226,6 +245,7 @@ class DamperSim:
         self._ctx_scaled = (np.array([cfg.contexts.scale(c) for c in self.context], dtype=np.float32)
                             if cfg.observe_context else None)
         self._rows = None if cfg.contexts is None else [None] * n_env
+        self._call = None  # the bound step of the last model stepped with all envs (``_bound_call``)
         # weight of the vibration (and stress) terms, per env (``reward_normalization``); None: 1
         self.reward_weight = None if cfg.reward_normalization is None else np.ones(n_env)
         if self._rows is not None:
@@ -348,24 +368,21 @@ class DamperSim:
                 self.meas[idx], self.obs[idx] = meas, obs
 
     def step(self, actions: np.ndarray) -> np.ndarray:
-        """Advance all envs one control period; return the tip measures (n, 4), m^2.
+        """Advance all envs one control period under ``actions`` (n,) (a float for one env); return
+        the tip measures (n, 4), m^2.
 
         Columns: mean over the substeps of x_L^2, x_R^2, A_L^2, A_R^2 with x the absolute
         tip displacement about its running mean (``TIP_MEAN_TIME``) and the squared
         instantaneous amplitude A^2 = x^2 + (tip velocity / omega)^2.
         """
         if self.semi_active:
-            self.command = self.command_from_action(actions)
+            self.command[:] = self.command_from_action(actions)  # in place: the bound calls hold it
         if self._rows is None:
-            core.step_and_measure(self.model, self.states, self.command, self.exc, self.cfg.substeps, self.msq,
-                                  self.tip_mean, self.mean_rate, self.statics, self.meas, self._obs_map, self.obs,
-                                  self.dissipative)
+            self._bound_call(self.model, self.statics, self._obs_map)()
             return self.msq
         for model, statics, obs_map, idx in self._groups():  # envs of one context model at a time
             if idx is None:
-                core.step_and_measure(model, self.states, self.command, self.exc, self.cfg.substeps, self.msq,
-                                      self.tip_mean, self.mean_rate, statics, self.meas, obs_map, self.obs,
-                                      self.dissipative)
+                self._bound_call(model, statics, obs_map)()
                 continue
             sub = [np.ascontiguousarray(a[idx]) for a in (self.states, self.command, self.exc, self.msq,
                                                            self.tip_mean, self.meas, self.obs)]
@@ -375,16 +392,24 @@ class DamperSim:
             self.states[idx], self.msq[idx], self.tip_mean[idx], self.meas[idx], self.obs[idx] = st, msq, tm, meas, obs
         return self.msq
 
-    def rewards(self, msq: np.ndarray, actions: np.ndarray):
-        """(reward (n,), vibration term (n,), effort term (n,)); see ``SemiActiveDamperEnv``, Rewards."""
-        vib = msq[:, 2] + msq[:, 3]  # A_L^2 + A_R^2, bit for bit msq[:, 2:].sum(axis=1)
-        vib *= -0.5 / TIP_REF**2
-        if self.reward_weight is not None:
-            vib *= self.reward_weight
-        if self.cfg.effort_weight == 0.0:
-            return vib, vib, np.zeros(vib.shape[0])
-        eff = -self.cfg.effort_weight * (actions - self.last_action) ** 2
-        return vib + eff, vib, eff
+    def _bound_call(self, model: DamperModel, statics: np.ndarray, obs_map: tuple) -> core.StepCall:
+        """The step of every env under ``model`` (``core.StepCall`` over this sim's arrays), bound
+        once per model: the last one is kept, so a single env binds once per new context."""
+        call = self._call
+        if call is None or call.model is not model:
+            call = self._call = core.StepCall(model, self.states, self.command, self.exc, self.cfg.substeps, self.msq,
+                                              self.tip_mean, self.mean_rate, statics, self.meas, obs_map, self.obs,
+                                              self.dissipative)
+        return call
+
+    def rewards(self, msq: np.ndarray, actions, row: int | None = None):
+        """(reward (n,), vibration term (n,), effort term (n,)); see ``SemiActiveDamperEnv``, Rewards.
+        With ``row=i``: env i's three terms as floats, ``actions`` its action (a float)."""
+        w = self.reward_weight
+        if row is None:
+            return step_rewards(msq[:, 2], msq[:, 3], actions, self.last_action, self.cfg.effort_weight, w)
+        return step_rewards(float(msq[row, 2]), float(msq[row, 3]), actions, float(self.last_action[row]),
+                            self.cfg.effort_weight, None if w is None else float(w[row]))
 
     # -- measurements ---------------------------------------------------------------
     def total_load(self) -> np.ndarray:
@@ -395,16 +420,22 @@ class DamperSim:
         """Tip displacement about the static position under the current load, m, (n, 2)."""
         return self.meas[:, MEAS.tip_dynamic].copy()
 
-    def observation(self) -> np.ndarray:
-        """Current observations (n, n_obs) float32 (a copy)."""
-        out = self.obs
-        if not (np.abs(out[:, :OBS_LOAD]).max() <= OBS_BOUND):  # also catches NaN
+    def observation(self, row: int | None = None) -> np.ndarray:
+        """Current observations (n, n_obs) float32 (a copy), or with ``row=i`` env i's (n_obs,)."""
+        if row is None:
+            out = self.obs
+            ok = np.abs(out[:, :OBS_LOAD]).max() <= OBS_BOUND  # also catches NaN
+        else:  # one env, every step: the same check on its floats, without numpy's temporaries
+            out = self.obs[row].copy()
+            ok = all(-OBS_BOUND <= v <= OBS_BOUND for v in out[:OBS_LOAD].tolist())
+        if not ok:
             raise core.DivergenceError(
                 "observation is non-finite or beyond the physical range: the simulation diverged"
             )
         if self.cfg.observe_context:
-            return np.concatenate([out, self.observed_context()], axis=1)
-        return out.copy()
+            ctx = self._ctx_scaled if row is None else self._ctx_scaled[row]
+            return np.concatenate([out, ctx], axis=-1)
+        return out if row is not None else out.copy()
 
     def observed_context(self) -> np.ndarray:
         """Each env's context scaled as in the observation (``ContextSpec.scale``), (n, 4) float32."""
@@ -415,40 +446,46 @@ class DamperSim:
         or with ``row=i`` the info of env i alone (floats and (2,) arrays, no batch axis).
 
         ``msq``: the step's tip measures (``step``; default the last step's), ``reward_terms``:
-        ``reward_vibration=...`` etc., each an array with one value per env (copied).
+        ``reward_vibration=...`` etc., each an array with one value per env (copied), or with
+        ``row`` the env's float.
         """
         q = self.msq if msq is None else msq
         if row is None:
-            m, one, cmd, freq, fc = self.meas, _copy, self.command, self.frequency, self.f_c
+            m, q = self.meas, q.copy()
+            command = self.command.copy() if self.brake else self.command + self.f_c
+            freq = self.frequency.copy()
+            one = _column_of(m)  # one(j): column j, (n,) per env
+            two = _columns_of(m)  # two(pair): the pair's columns, (n, 2)
             terms = {k: np.array(v, dtype=float) for k, v in reward_terms.items()}
             ctx = {k: self._ctx_values[:, j].copy() for j, k in enumerate(CONTEXT_NAMES)}
-        else:  # a value per env is a float, a pair a (2,) array
-            m, q, one = self.meas[row], q[row], float
-            cmd, freq, fc = self.command[row], self.frequency[row], self.passive_load(row)
-            terms = {k: float(v[row]) for k, v in reward_terms.items()}
+        else:  # a value per env is a float, a pair a (2,) array (a view of the env's fresh row)
+            m, q = self.meas[row].copy(), q[row].copy()
+            command = float(self.command[row]) if self.brake else float(self.command[row]) + self.passive_load(row)
+            freq = float(self.frequency[row])
+            one = m.tolist().__getitem__
+            two = m.__getitem__
+            terms = {k: v if isinstance(v, float) else float(v[row]) for k, v in reward_terms.items()}
             ctx = dict(self.context[row])
-        mt = m.T  # mt[column]: (n,) per env, or the env's float
         return {
-            "time": one(mt[MEAS.time]),
-            "tip_displacement": m[..., MEAS.tips].copy(),
-            "tip_dynamic": m[..., MEAS.tip_dynamic].copy(),
-            "normal_force": m[..., MEAS.normal].copy(),
-            "friction_force": m[..., MEAS.friction].copy(),
-            "radial_load": one(mt[MEAS.radial_load]),
-            "actuator_command": one(cmd if self.brake else cmd + fc),
-            "excitation_frequency": one(freq),
-            "actuator_work": one(mt[MEAS.energy_actuator]),
-            "mean_square_tip": q[..., :2].copy(),
-            "tip_amplitude_sq": q[..., 2:].copy(),
+            "time": one(MEAS.time),
+            "tip_displacement": two(MEAS.tips),
+            "tip_dynamic": two(MEAS.tip_dynamic),
+            "normal_force": two(MEAS.normal),
+            "friction_force": two(MEAS.friction),
+            "radial_load": one(MEAS.radial_load),
+            "actuator_command": command,
+            "excitation_frequency": freq,
+            "actuator_work": one(MEAS.energy_actuator),
+            "mean_square_tip": q[..., :2],
+            "tip_amplitude_sq": q[..., 2:],
             "energy": {
-                "input": one(mt[MEAS.energy_input]),
-                "friction": m[..., MEAS.energy_friction].copy(),
-                "material": one(mt[MEAS.energy_material]),
-                "stored": one(mt[MEAS.energy_stored]),
-                **({"brake": 0.0 - one(mt[MEAS.energy_actuator])} if self.brake else {}),
+                "input": one(MEAS.energy_input),
+                "friction": two(MEAS.energy_friction),
+                "material": one(MEAS.energy_material),
+                "stored": one(MEAS.energy_stored),
+                **({"brake": 0.0 - one(MEAS.energy_actuator)} if self.brake else {}),
             },
-            **({"brake_force": one(mt[MEAS.brake_force]), "brake_state": one(mt[MEAS.brake_status])}
-               if self.brake else {}),
+            **({"brake_force": one(MEAS.brake_force), "brake_state": one(MEAS.brake_status)} if self.brake else {}),
             **terms,
             "context": ctx,
         }

@@ -17,7 +17,7 @@ import numpy as np
 from .fields import HIST_FIELDS, MEAS, MEAS_FIELDS, MeasColumns  # noqa: F401  (moved to fields; re-exported)
 from .model import AUGMENTED_TAIL, DamperModel, Layout
 
-__all__ = ["advance", "measure", "step_and_measure", "play_cycles", "DivergenceError", "mean_rate_for", "HIST_FIELDS", "MEAS_FIELDS",
+__all__ = ["advance", "measure", "step_and_measure", "StepCall", "play_cycles", "DivergenceError", "mean_rate_for", "HIST_FIELDS", "MEAS_FIELDS",
            "MEAS"]
 
 OPEN, STICK, SLIP_POS, SLIP_NEG = 0, 1, 2, 3
@@ -632,10 +632,29 @@ def step_and_measure(model: DamperModel, states, command, exc, n_sub: int, msq, 
     env's hot path). ``command`` (n_env,), ``exc`` (n_env, 4) and ``tip_mean`` (n_env, 2, see
     ``advance``) must be contiguous float64; the tip measures go into ``msq`` (n_env, 4);
     ``dissipative`` as in ``advance``. Raises ``DivergenceError``."""
-    worst = _advance_measure(*_step_args(model, states, command, exc, n_sub, msq, tip_mean, mean_rate, statics, meas,
-                                         obs_map, obs, dissipative))
-    if not worst < model.scenario.beam.length**2:
-        raise _divergence(model, "")
+    StepCall(model, states, command, exc, n_sub, msq, tip_mean, mean_rate, statics, meas, obs_map, obs,
+             dissipative)()
+
+
+class StepCall:
+    """``step_and_measure`` with its arguments bound once: calling it advances and measures the
+    arrays it was built with, in place, as ``step_and_measure`` would (the same compiled call),
+    without rebuilding the argument list each time. For a caller that steps the same arrays
+    many times (``DamperSim``): the arrays must stay the same objects, written in place."""
+
+    __slots__ = ("model", "args", "limit")
+
+    def __init__(self, model: DamperModel, states, command, exc, n_sub: int, msq, tip_mean, mean_rate, statics,
+                 meas, obs_map, obs, dissipative: bool = False):
+        self.model = model
+        self.args = _step_args(model, states, command, exc, n_sub, msq, tip_mean, mean_rate, statics, meas, obs_map,
+                               obs, dissipative)
+        self.limit = model.scenario.beam.length**2
+
+    def __call__(self) -> None:
+        """One step; raises ``DivergenceError``."""
+        if not _advance_measure(*self.args) < self.limit:
+            raise _divergence(self.model, "")
 
 
 def _step_args(model: DamperModel, states, command, exc, n_sub, msq, tip_mean, mean_rate, statics, meas, obs_map,

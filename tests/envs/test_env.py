@@ -592,3 +592,40 @@ def test_actuator_work_is_zero_for_passive_and_for_a_constant_load_over_whole_cy
     for _ in range(40 * 20):  # 20 cycles at 25 Hz
         _, _, _, _, info = env.step(a)
     assert abs(info["actuator_work"] - w0) < 1e-3 * (info["energy"]["input"] - e0)
+
+
+@pytest.mark.parametrize("effort_weight", [0.0, 0.3])
+@pytest.mark.parametrize("weighted", [False, True])
+def test_one_envs_reward_floats_equal_the_batched_formula_bit_for_bit(effort_weight, weighted):
+    """The single env computes its reward on floats (the fast path), the vector env on arrays:
+    ``step_rewards`` must give the same bits both ways (reference: the array path)."""
+    from damper_env.envs.sim import step_rewards
+
+    rng = np.random.default_rng(7)
+    n = 64
+    amp_l, amp_r = rng.uniform(0, 4e-6, n) ** 2, rng.uniform(0, 4e-6, n) ** 2
+    act, last = rng.uniform(-1, 1, n), rng.uniform(-1, 1, n)
+    w = rng.uniform(0.3, 16.0, n) if weighted else None
+    batch = step_rewards(amp_l, amp_r, act, last, effort_weight, w)
+    for i in range(n):
+        one = step_rewards(float(amp_l[i]), float(amp_r[i]), float(act[i]), float(last[i]), effort_weight,
+                           None if w is None else float(w[i]))
+        assert all(isinstance(v, float) for v in one)
+        assert [v.hex() for v in one] == [float(b[i]).hex() for b in batch]
+
+
+def test_step_info_arrays_are_the_steps_own():
+    """The info's arrays are fresh per step: the next step leaves them as they were, and writing
+    into one changes neither the env nor the other entries."""
+    env = make()
+    env.reset(seed=3)
+    _, _, _, _, info = env.step(np.array([0.2], np.float32))
+    kept = {k: np.array(info[k]) for k in ("tip_displacement", "normal_force", "mean_square_tip", "tip_amplitude_sq")}
+    info["tip_displacement"][:] = np.nan
+    info["mean_square_tip"][:] = np.nan
+    assert np.all(np.isfinite(info["tip_dynamic"])) and np.all(np.isfinite(info["tip_amplitude_sq"]))
+    _, _, _, _, nxt = env.step(np.array([-0.4], np.float32))
+    np.testing.assert_array_equal(info["normal_force"], kept["normal_force"])
+    np.testing.assert_array_equal(info["tip_amplitude_sq"], kept["tip_amplitude_sq"])
+    assert np.all(np.isfinite(nxt["tip_displacement"])) and np.all(np.isfinite(nxt["mean_square_tip"]))
+    assert not np.array_equal(nxt["tip_displacement"], kept["tip_displacement"])
