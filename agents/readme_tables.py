@@ -367,7 +367,10 @@ def env() -> str:
     rows = [[f"single env through `gymnasium.make`, µs/step (Pendulum-v1: {s['smooth']['pendulum_us_per_step']:.1f} / "
              f"{s['random']['pendulum_us_per_step']:.1f})",
              f"{s['smooth']['damper_us_per_step']:.1f} (**{s['smooth']['ratio_damper_over_pendulum']:.1f}×** Pendulum)",
-             f"{s['random']['damper_us_per_step']:.1f} (**{s['random']['ratio_damper_over_pendulum']:.1f}×**)"]]
+             f"{s['random']['damper_us_per_step']:.1f} (**{s['random']['ratio_damper_over_pendulum']:.1f}×**)"],
+            ["its physics alone (the compiled call it binds), µs/step, and its share of the step",
+             f"{s['smooth']['physics_us_per_step']:.1f} ({100 * s['smooth']['physics_share']:.0f} %)",
+             f"{s['random']['physics_us_per_step']:.1f} ({100 * s['random']['physics_share']:.0f} %)"]]
     for n in sorted({k[1] for k in v}):
         sm, rd = v[("smooth", n)], v[("random", n)]
         rows.append([f"native vector env vs `SyncVectorEnv`, {n} envs",
@@ -477,7 +480,8 @@ def learning_pilots() -> str:
              "rpl_residual_nominal": "residual on the table, started at it, critic first (ResidualMlpPolicy), "
                                      "target entropy −20, nominal point",
              "rplmax_residual_nominal": "the same with reward_blades=\"max\"",
-             "rplmaxslow_residual_nominal": "the same with reward_blades=\"max\", the actor's learning rate ÷ 10"}
+             "rplmaxslow_residual_nominal": "the same with reward_blades=\"max\", the actor's learning rate ÷ 10",
+             "crossq_nominal": "CrossQ (sb3-contrib) in place of SAC, nominal point"}
     rows = []
     for r in d["runs"].values():
         if "contexts" in r:

@@ -19,7 +19,10 @@ the commands); its name says which:
   for the first 5000 gradient steps while the critic learns; target entropy -20), with the
   default reward; ``rplmax_residual_nominal_seed*``: the same with ``reward_blades="max"``;
   ``rplmaxslow_residual_nominal_seed*``: that with the actor's learning rate a tenth of the
-  critic's (``actor_lr_scale=0.1``).
+  critic's (``actor_lr_scale=0.1``);
+* ``crossq_nominal_seed*``: CrossQ (sb3-contrib, ``agents/hyperparams/crossq.yml``) in place of
+  SAC on the nominal-only variant: no target networks, batch renormalisation in the critic,
+  the actor every third step (issue 20's and issue 23's candidate).
 
 For each model:
 
@@ -99,6 +102,7 @@ def _returns(path: str) -> tuple[str, dict]:
     from agents import training
     from agents.policies import ConstantPolicy
     from agents.training.baseline import passive_eval_return
+    from agents.training.hyperparams import algo_class
 
     torch.set_num_threads(1)
     cfg = _config(path)
@@ -114,7 +118,7 @@ def _returns(path: str) -> tuple[str, dict]:
     zero = ConstantPolicy(np.zeros(venv(plain).action_space.shape[0]))
     return path, {"passive": passive_eval_return(env_id, plain, venv(plain), 8),
                   "table": mean_return(zero, {**plain, "feedforward": "lookup"}),
-                  "model": mean_return(SAC.load(path, device="cpu"), kw),
+                  "model": mean_return(algo_class(cfg["algo"]).load(path, device="cpu"), kw),
                   "plain_run": mean_return(SAC.load(str(_plain_dir(cfg) / "model.zip"), device="cpu"), plain)}
 
 

@@ -267,7 +267,7 @@ def test_wheel_contains_package_data_and_license(tmp_path):
     (whl,) = (tmp_path / "w").glob("damper_env-*.whl")
     names = zipfile.ZipFile(whl).namelist()
     assert "agents/tuned_laws.json" in names
-    for algo in ("sac", "td3", "ppo"):
+    for algo in ("sac", "td3", "ppo", "crossq"):
         assert f"agents/hyperparams/{algo}.yml" in names
     assert any(n.endswith("dist-info/licenses/LICENSE") or n.endswith("dist-info/LICENSE") for n in names)
     meta = zipfile.ZipFile(whl).read(next(n for n in names if n.endswith("dist-info/METADATA"))).decode()
@@ -276,6 +276,8 @@ def test_wheel_contains_package_data_and_license(tmp_path):
     for dep in ("stable-baselines3", "tensorboard", "tqdm", "rich", "ray==2.58.0", "torch==2.13.0"):
         assert any(r.replace(" ", "").startswith(f"Requires-Dist:{dep}") for r in requires), dep
     assert any("requests" in r and 'extra == "zoo"' in r for r in requires)
+    assert any(r.replace(" ", "").startswith("Requires-Dist:sb3-contrib==2.9.0") and 'extra == "contrib"' in r
+               for r in requires)
 
 
 def test_license_is_mit():
@@ -329,3 +331,29 @@ def test_off_policy_budget_rounds_up_to_whole_vector_steps():
     model = training.build_model("sac", venv, 0, {**hp, "train_freq": (3, "step")})
     assert training.budget_that_runs(model, 301) == 312
     venv.close()
+
+
+def test_crossq_without_sb3_contrib_is_refused_with_the_install_command(monkeypatch, tmp_path):
+    monkeypatch.setitem(sys.modules, "sb3_contrib", None)  # import sb3_contrib raises ImportError
+    with pytest.raises(training.ConfigError, match=r"algo 'crossq' needs sb3-contrib.*pip install -e \"\.\[contrib\]\""):
+        training.algo_class("crossq")
+    with pytest.raises(SystemExit, match="error: algo 'crossq' needs sb3-contrib"):
+        train.main(["--algo", "crossq", "--log-dir", str(tmp_path), *TINY])
+    assert not (tmp_path / "crossq").exists()
+
+
+def test_crossq_takes_its_yaml_and_saves_a_crossq_model(tmp_path):
+    """crossq.yml's CrossQ settings reach the model (no target networks, the actor every third
+    step, the critic wider than the actor), and evaluate.py's loader reads the run back."""
+    sb3_contrib = pytest.importorskip("sb3_contrib")
+    from agents.evaluation.models import load_model
+
+    run = train.main(["--algo", "crossq", "--seed", "1", "--log-dir", str(tmp_path), *TINY, "learning_starts=100",
+                      "batch_size=32"])
+    cfg = yaml.safe_load((run / "config.yml").read_text())
+    assert cfg["algo"] == "crossq" and cfg["env_id"] == training.DEFAULT_ENV_ID
+    model, algo, _, _ = load_model(run / "model.zip", cfg)
+    assert isinstance(model, sb3_contrib.CrossQ) and algo == "crossq"
+    assert model.policy_delay == 3 and not hasattr(model, "critic_target")
+    widths = [m.out_features for m in model.critic.modules() if isinstance(m, __import__("torch").nn.Linear)]
+    assert 256 in widths and max(m.out_features for m in model.actor.latent_pi if hasattr(m, "out_features")) == 64
