@@ -281,3 +281,28 @@ def test_level_normalized_policy_sees_the_same_episode_at_every_level(no_gravity
     cols = [j for j in range(a.shape[1]) if j not in (level, env.unwrapped._i_load)]
     np.testing.assert_allclose(b[1:, cols], a[1:, cols], atol=1e-5)
     assert np.max(np.abs(tip_runs[1] / lam - tip_runs[0])) / np.max(np.abs(tip_runs[0])) < 1e-6
+
+
+def test_one_env_switching_contexts_equals_a_fresh_env_per_context():
+    """The 1 ms env binds its compiled step to its context's model: after switching from A to B
+    and back to A (A's model then comes from the cache), each episode is bit for bit the
+    episode of a fresh env held at that context (the reference)."""
+    env_id = damper_env.ENV_ID
+    a = {"friction_coefficient": 0.45, "contact_stiffness": 1.6e8, "excitation_amplitude": 150.0}
+    b = {"friction_coefficient": 0.28, "contact_stiffness": 0.6e8, "excitation_amplitude": 60.0}
+    acts = np.random.default_rng(4).uniform(-1, 1, (30, 1)).astype(np.float32)
+
+    def episode(env, options):
+        obs, _ = env.reset(seed=5, options=options)
+        out = [obs]
+        for act in acts:
+            o, r, _, _, info = env.step(act)
+            out += [o, np.array([r]), info["tip_displacement"], np.array([info["energy"]["stored"]])]
+        return out
+
+    switching = gym.make(env_id, contexts="envelope", excitation_frequency=23.6, warmup=0.1)
+    for ctx in (a, b, a):
+        fresh = gym.make(env_id, contexts=ctx, excitation_frequency=23.6, warmup=0.1)
+        got, want = episode(switching, {"context": ctx}), episode(fresh, None)
+        for g, w in zip(got, want):
+            np.testing.assert_array_equal(g, w)
