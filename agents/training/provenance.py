@@ -27,6 +27,9 @@ def versions() -> dict:
            "torch": str(torch.__version__), "python": sys.version.split()[0]}
     for name in ("gymnasium", "numpy", "scipy", "numba", "ray"):
         out[name] = _dist_version(name)
+    contrib = _dist_version("sb3-contrib")  # the optional extra (train.py --algo crossq)
+    if contrib is not None:
+        out["sb3_contrib"] = contrib
     return out
 
 
