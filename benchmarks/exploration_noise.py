@@ -44,6 +44,11 @@ MODELS = ROOT / "docs" / "results" / "models"
 NOMINAL_KWARGS = yaml.safe_load((MODELS / "sac_seed0" / "config.yml").read_text())["env_kwargs"]
 
 
+def _config(model_path) -> dict:
+    """The config.yml of the run that saved ``model_path``."""
+    return yaml.safe_load((Path(model_path).parent / "config.yml").read_text())
+
+
 class Noisy:
     """A policy's deterministic action, pushed back through atanh, plus N(0, sigma^2), squashed."""
 
@@ -58,7 +63,6 @@ class Noisy:
 
 def _row(args) -> dict:
     import torch
-    from stable_baselines3 import SAC
     from stable_baselines3.common.evaluation import evaluate_policy
 
     from agents import training
@@ -76,7 +80,7 @@ def _row(args) -> dict:
         return float(evaluate_policy(policy, venv(), n_eval_episodes=EPISODES, deterministic=deterministic,
                                      warn=False)[0])
 
-    model = None if path is None else SAC.load(path, device="cpu")
+    model = None if path is None else training.algo_class(_config(path)["algo"]).load(path, device="cpu")
     base = model if model is not None else ConstantPolicy(np.zeros(venv().action_space.shape[0]))  # the table
     out = {"label": label, "model": path, "env_kwargs": kwargs, "noise": {}}
     for s in SIGMAS:
@@ -107,6 +111,7 @@ class _Seeded:
 def _actor_stats(model, venv) -> tuple[np.ndarray, np.ndarray]:
     """Medians over one evaluation episode per env of the actor's sigma and of its deterministic action."""
     import torch
+    model.policy.set_training_mode(False)  # as predict does: a critic or actor with batch norm (CrossQ) reads, not learns
     obs, stds, acts = venv.reset(), [], []
     for _ in range(48):
         with torch.no_grad():
@@ -126,7 +131,7 @@ def _jobs() -> list:
                     key=lambda p: int(p.parent.name.removeprefix("sac_seed"))):
         jobs.append((f"SAC nominal-only run, {p.parent.name}", str(p), NOMINAL_KWARGS))
     for p in sorted((ROOT / "docs" / "results" / "learning_pilots").glob("*/model.zip")):
-        kw = yaml.safe_load((p.parent / "config.yml").read_text())["env_kwargs"]
+        kw = _config(p)["env_kwargs"]
         if not kw.get("contexts"):
             jobs.append((f"pilot {p.parent.name}", str(p), kw))
     return jobs

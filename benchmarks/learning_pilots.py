@@ -102,7 +102,6 @@ def _returns(path: str) -> tuple[str, dict]:
     from agents import training
     from agents.policies import ConstantPolicy
     from agents.training.baseline import passive_eval_return
-    from agents.training.hyperparams import algo_class
 
     torch.set_num_threads(1)
     cfg = _config(path)
@@ -118,7 +117,7 @@ def _returns(path: str) -> tuple[str, dict]:
     zero = ConstantPolicy(np.zeros(venv(plain).action_space.shape[0]))
     return path, {"passive": passive_eval_return(env_id, plain, venv(plain), 8),
                   "table": mean_return(zero, {**plain, "feedforward": "lookup"}),
-                  "model": mean_return(algo_class(cfg["algo"]).load(path, device="cpu"), kw),
+                  "model": mean_return(training.algo_class(cfg["algo"]).load(path, device="cpu"), kw),
                   "plain_run": mean_return(SAC.load(str(_plain_dir(cfg) / "model.zip"), device="cpu"), plain)}
 
 

@@ -2,8 +2,8 @@
 
     python benchmarks/update_cost.py   (needs sb3-contrib: pip install -e ".[contrib]"; 1-2 min)
 
-SAC with the nominal-only variant's hyperparameters (``agents/hyperparams/sac.yml``'s entry,
-``MlpPolicy`` with [64, 64] nets, as ``docs/results/models``) and CrossQ with
+SAC with the hyperparameters and env arguments of the nominal-only run (its
+``docs/results/models/sac_seed0/config.yml``: ``MlpPolicy`` with [64, 64] nets) and CrossQ with
 ``agents/hyperparams/crossq.yml``, each built as ``train.py`` builds it (``build_model``) on
 the per-cycle env at the nominal point, one torch thread. Each fills its replay buffer with
 the same 1200 decisions of random actions (``learn`` before ``learning_starts``), then
@@ -23,16 +23,13 @@ import time
 from pathlib import Path
 
 OUT = Path(__file__).with_name("results_update_cost.json")
-NOMINAL = {"contexts": None, "observe_context": False, "reward_normalization": None}
-SAC_NOMINAL = {"policy": "MlpPolicy", "policy_kwargs": "dict(net_arch=[64, 64])", "n_timesteps": 40000}
+NOMINAL_RUN = Path(__file__).resolve().parents[1] / "docs" / "results" / "models" / "sac_seed0" / "config.yml"
 
 
-def build(algo: str, overrides: dict):
+def build(algo: str, hp: dict, env_kwargs: dict):
     from agents import training
 
-    hp = training.load_hyperparams(algo, overrides)
-    kwargs = {**hp["env_kwargs"], **NOMINAL}
-    venv, _ = training.make_envs(1, 0, kwargs, "native")
+    venv, _ = training.make_envs(1, 0, env_kwargs, "native")
     model = training.build_model(algo, venv, 0, hp)
     model.learn(1200)  # random actions into the buffer until learning_starts (1000), then 200 updates
     return model
@@ -53,7 +50,14 @@ def main(argv=None) -> dict:
     import torch
 
     torch.set_num_threads(1)
-    models = {"sac": build("sac", SAC_NOMINAL), "crossq": build("crossq", {})}
+    import yaml
+
+    from agents import training
+
+    nominal = yaml.safe_load(NOMINAL_RUN.read_text())
+    crossq = training.load_hyperparams("crossq", {})
+    models = {"sac": build("sac", nominal["hyperparams"], nominal["env_kwargs"]),
+              "crossq": build("crossq", crossq, crossq["env_kwargs"])}
     load0 = os.getloadavg()[0]
     times = {k: [] for k in models}
     for r in range(args.repeats):
