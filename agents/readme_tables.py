@@ -437,20 +437,21 @@ def lookup_table() -> str:
 
 def lookup_contexts() -> str:
     d = load(LOOKUP_CONTEXTS)
+    cols = ("nominal_table", "scaled_table", "feasible_scaled_table", "limit_scaled_table")
     rows = []
     for e in d["contexts"]:
         c = e["context"]
         rows.append([e["split"], f"{c['excitation_amplitude']:g} N/m, μ {c['friction_coefficient']:g}, "
-                     f"k {c['contact_stiffness'] / 1e8:g}e8", pct(e["nominal_table"]["vs_passive_optimum_pct"]),
-                     pct(e["scaled_table"]["vs_passive_optimum_pct"]), num(e["load_gain"], 2),
-                     pct(e["sac_iqm_vs_passive_optimum_pct"]), pct(e["synchronous_modulation_vs_passive_optimum_pct"])])
+                     f"k {c['contact_stiffness'] / 1e8:g}e8", *(pct(e[k]["vs_passive_optimum_pct"]) for k in cols),
+                     num(e["load_gain"], 2), pct(e["sac_iqm_vs_passive_optimum_pct"]),
+                     pct(e["synchronous_modulation_vs_passive_optimum_pct"])])
     inter = [e for e in d["contexts"] if e["split"] == "interpolation"]
     mean = lambda key: sum(key(e) for e in inter) / len(inter)  # noqa: E731
-    rows.append(["interpolation mean", "", pct(mean(lambda e: e["nominal_table"]["vs_passive_optimum_pct"])),
-                 pct(mean(lambda e: e["scaled_table"]["vs_passive_optimum_pct"])), "",
-                 pct(mean(lambda e: e["sac_iqm_vs_passive_optimum_pct"])),
+    rows.append(["interpolation mean", "", *(pct(mean(lambda e, k=k: e[k]["vs_passive_optimum_pct"])) for k in cols),
+                 "", pct(mean(lambda e: e["sac_iqm_vs_passive_optimum_pct"])),
                  pct(mean(lambda e: e["synchronous_modulation_vs_passive_optimum_pct"]))])
-    return table(["split", "context", "nominal table", "scaled table", "its load gain", "SAC default, IQM",
+    return table(["split", "context", "nominal table", "scaled table", "feasible table, scaled",
+                  "scaled table, actuator limit scaled too (diagnostic)", "its load gain", "SAC default, IQM",
                   "synchronous law, nominal tuning"], rows)
 
 

@@ -2,7 +2,7 @@
 each context of ``--contexts envelope``, and the same table with its loads scaled to the
 context.
 
-    python benchmarks/lookup_contexts.py [--out benchmarks/results_lookup_contexts.json]   # about 1 min
+    python benchmarks/lookup_contexts.py [--out benchmarks/results_lookup_contexts.json]   # about 2-3 min
 
 At each context of ``agents.evaluation.contexts.CONTEXT_GRID``, on its frequency grid
 (22.5-25 Hz) and protocol (3 s runs, the last 1 s, ``EvalSettings()``), in the per-cycle
@@ -14,7 +14,20 @@ env with the context's single values:
   context's excitation level A and friction coefficient mu against the nominal ones. The
   optimal passive load grows as excitation over mu (the envelope's reasoning), and with
   gravity off the response is homogeneous in (load, excitation); this controller knows A
-  and mu, which the agents do not, and ignores the contact stiffness.
+  and mu, which the agents do not, and ignores the contact stiffness;
+* ``feasible scaled table``: the same, scaled from a table that the actuator plays unclipped
+  (``damper_env.envs.feedforward.feasible_schedule`` of each entry: its waveform brought inside
+  the actuator's [0, max_load]). Homogeneity holds for a schedule the actuator does not clip:
+  the table's entries whose waveform leaves the range (``saturated_entries``) are played
+  clipped at the nominal level, and scaled by a gain below 1 they are no longer clipped and
+  play another waveform. The feasible table scaled by a gain of at most 1 plays the scaled
+  waveform (above 1 it is clipped again);
+* ``limit scaled table`` (a diagnostic, not a controller of this actuator): the scaled table
+  played by an actuator whose max_load is scaled by the same gain (``physics={"actuator":
+  {"max_load": ...}}``), so that its clipped waveform is the image of the nominal one. Where only
+  the excitation differs from the nominal context it reproduces the nominal response times the
+  gain, up to gravity and the settled start (``tests/envs/test_contexts.py`` checks the exact
+  case, gravity off).
 
 Each band peak is given against that context's passive optimum (re-sized for it) and beside
 the default agents' IQM and the tuned synchronous law there, all read from
@@ -35,6 +48,7 @@ from agents.evaluation.models import evaluate_lookup_table
 from agents.evaluation.protocol import scenario_for
 from agents.schedule_oracle import LOOKUP_PATH, load_table
 from damper_env.envs.contexts import nominal_context
+from damper_env.envs.feedforward import feasible_schedule, schedule_waveform
 
 ROOT = Path(__file__).resolve().parents[1]
 ENVELOPE = ROOT / "docs" / "results" / "envelope" / "summary.json"
@@ -52,10 +66,18 @@ def main(argv=None) -> dict:
     args = ap.parse_args(argv)
     t0 = time.time()
     table = load_table(LOOKUP_PATH)
+    max_load = scenario_for({}).actuator.max_load
+    feasible = {fq: feasible_schedule(s, max_load) for fq, s in table.items()}
     nominal = nominal_context(scenario_for({}))
     f, b = context_frequency_grid()
     committed = json.loads(ENVELOPE.read_text())["contexts"]
-    out = {"table": LOOKUP_PATH.name, "frequencies_hz": [float(x) for x in f], "contexts": []}
+    saturated = []
+    for fq, s in table.items():
+        p = schedule_waveform(s)[1]
+        if p.min() < 0.0 or p.max() > max_load:
+            saturated.append({"frequency_hz": fq, "min_load_n": float(p.min()), "max_load_n": float(p.max())})
+    out = {"table": LOOKUP_PATH.name, "max_load_n": max_load, "saturated_entries": saturated,
+           "frequencies_hz": [float(x) for x in f], "contexts": []}
     for ctx, split in CONTEXT_GRID:
         c = context_entry(committed, ctx)
         rows = {r["name"]: r for r in c["rows"]}
@@ -67,13 +89,20 @@ def main(argv=None) -> dict:
                  "sac_iqm_vs_passive_optimum_pct": c["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"],
                  "synchronous_modulation_vs_passive_optimum_pct": rows["synchronous_modulation"][
                      "vs_passive_optimum_pct"]}
-        for name, tab in (("nominal_table", table), ("scaled_table", scaled(table, gain))):
-            fr = evaluate_lookup_table(tab, f, b, EvalSettings(), {"contexts": ctx}, source=LOOKUP_PATH.name)
+        limit = {"contexts": ctx, "physics": {"actuator": {"max_load": max_load * gain}}}
+        for name, tab, kw in (("nominal_table", table, {"contexts": ctx}),
+                              ("scaled_table", scaled(table, gain), {"contexts": ctx}),
+                              ("feasible_scaled_table", scaled(feasible, gain), {"contexts": ctx}),
+                              ("limit_scaled_table", scaled(table, gain), limit)):
+            fr = evaluate_lookup_table(tab, f, b, EvalSettings(), kw, source=LOOKUP_PATH.name)
             entry[name] = {"band_peak_m": fr.band_peak, "peak_frequency_hz": fr.peak_frequency,
-                           "vs_passive_optimum_pct": 100.0 * (fr.band_peak / ref - 1.0)}
+                           "vs_passive_optimum_pct": 100.0 * (fr.band_peak / ref - 1.0),
+                           "tip_amplitude_m": [float(x) for x in fr.tip_amplitude]}
         out["contexts"].append(entry)
         print(f"{split:13s} {ctx}: nominal table {entry['nominal_table']['vs_passive_optimum_pct']:+.1f} %, scaled "
-              f"{entry['scaled_table']['vs_passive_optimum_pct']:+.1f} %, SAC IQM "
+              f"{entry['scaled_table']['vs_passive_optimum_pct']:+.1f} %, feasible scaled "
+              f"{entry['feasible_scaled_table']['vs_passive_optimum_pct']:+.1f} %, limit scaled "
+              f"{entry['limit_scaled_table']['vs_passive_optimum_pct']:+.1f} %, SAC IQM "
               f"{entry['sac_iqm_vs_passive_optimum_pct']:+.1f} %", flush=True)
     out["wall_time_s"] = round(time.time() - t0, 1)
     Path(args.out).write_text(json.dumps(out, indent=1))

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["LOOKUP_TABLE_PATH", "FEEDFORWARD_NAMES", "FeedforwardTable", "load_schedule_table", "schedule_table",
-           "feedforward_table"]
+           "feedforward_table", "schedule_waveform", "clipped_schedule", "feasible_schedule"]
 
 #: the nominal lookup table (its rows: frequency_hz, schedule_N), written by agents.schedule_oracle --lookup
 LOOKUP_TABLE_PATH = Path(__file__).with_name("data") / "lookup_schedules.json"
@@ -102,3 +102,66 @@ def feedforward_table(value, harmonics: int, action_for_schedule) -> Feedforward
                          "dict {frequency Hz: {'mean': N, 'cos': [...], 'sin': [...]}}")
     table = schedule_table(value, harmonics, action_for_schedule, name="feedforward table")
     return FeedforwardTable(table.frequencies, np.clip(table.actions, -1.0, 1.0))
+
+
+#: samples per cycle of ``schedule_waveform`` (a clipped waveform's Fourier coefficients by the
+#: rectangle rule: its kinks make the error about 1e-8 of the amplitude at this count)
+WAVEFORM_SAMPLES = 8192
+
+
+def schedule_waveform(schedule: dict, samples: int = WAVEFORM_SAMPLES) -> tuple[np.ndarray, np.ndarray]:
+    """(theta, load N) of ``schedule`` {"mean", "cos", "sin"} over one cycle, unclipped:
+    ``mean + sum_k cos[k-1] cos k theta + sin[k-1] sin k theta`` at ``samples`` phases."""
+    th = np.arange(samples) * (2.0 * np.pi / samples)
+    p = np.full(samples, float(schedule["mean"]))
+    for k, (c, s) in enumerate(zip(schedule.get("cos", ()), schedule.get("sin", ())), start=1):
+        p += c * np.cos(k * th) + s * np.sin(k * th)
+    return th, p
+
+
+def clipped_schedule(schedule: dict, max_load: float, samples: int = WAVEFORM_SAMPLES) -> dict:
+    """The harmonics of the load that the actuator is commanded for ``schedule``: the per-cycle
+    env clips the schedule's waveform to [0, max_load], and this is the clipped waveform
+    projected back on the schedule's own harmonics (its mean and its cos/sin k theta terms).
+
+    A schedule whose waveform stays in [0, max_load] is returned unchanged. One that leaves
+    the range is not: the clipped waveform's higher harmonics are lost, and the projection
+    itself may leave the range again (by up to 3.3 kN for the nominal table's entries at
+    22.85-23.15 Hz, whose unclipped peak is 37.6 kN); ``feasible_schedule`` iterates it."""
+    max_load = float(max_load)
+    if not (math.isfinite(max_load) and max_load > 0):
+        raise ValueError(f"max_load={max_load!r} must be a positive finite number of N")
+    th, p = schedule_waveform(schedule, samples)
+    if p.min() >= 0.0 and p.max() <= max_load:
+        return {"mean": float(schedule["mean"]), "cos": [float(c) for c in schedule.get("cos", ())],
+                "sin": [float(s) for s in schedule.get("sin", ())]}
+    p = np.clip(p, 0.0, max_load)
+    n = len(schedule.get("cos", ()))
+    return {"mean": float(p.mean()), "cos": [float(2.0 * np.mean(p * np.cos(k * th))) for k in range(1, n + 1)],
+            "sin": [float(2.0 * np.mean(p * np.sin(k * th))) for k in range(1, n + 1)]}
+
+
+def feasible_schedule(schedule: dict, max_load: float, iterations: int = 200,
+                      samples: int = WAVEFORM_SAMPLES) -> dict:
+    """A schedule near ``schedule`` whose waveform the actuator plays unclipped: ``clipped_schedule``
+    repeated ``iterations`` times (alternating projections between the waveforms inside
+    [0, max_load] and those of the schedule's harmonics, which converge to a waveform in
+    both), then the harmonics shrunk about the mean by the little that puts the waveform inside
+    [0, max_load] at every sample. A schedule already inside is returned unchanged.
+
+    Why it matters: by homogeneity the response to (excitation, load) scales with both, so a
+    schedule scaled by g <= 1 for a lower excitation reproduces g times the nominal response
+    only if the actuator did not clip it at the nominal level (``benchmarks/lookup_contexts.py``)."""
+    if isinstance(iterations, bool) or not isinstance(iterations, int) or iterations < 1:
+        raise ValueError(f"iterations={iterations!r} must be an int >= 1")
+    s = clipped_schedule(schedule, max_load, samples)
+    for _ in range(iterations - 1):
+        s = clipped_schedule(s, max_load, samples)
+    p = schedule_waveform(s, samples)[1]
+    m = s["mean"]
+    hi, lo = p.max() - m, m - p.min()
+    shrink = min(1.0, (max_load - m) / hi if hi > 0 else 1.0, m / lo if lo > 0 else 1.0)
+    if shrink < 1.0:
+        shrink *= 1.0 - 1e-9  # a margin for the rounding of m + shrink * hi
+        s = {"mean": m, "cos": [c * shrink for c in s["cos"]], "sin": [x * shrink for x in s["sin"]]}
+    return s

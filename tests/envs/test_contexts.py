@@ -14,6 +14,7 @@ import damper_env
 from damper_env.envs import contexts as ctxmod
 from damper_env.envs.contexts import CONTEXT_NAMES, ENVELOPE
 from damper_env.physics import model as model_mod
+from damper_env.physics.params import ScenarioParams
 
 ENV_IDS = (damper_env.ENV_ID, damper_env.CYCLE_ENV_ID)
 NOMINAL = {"excitation_amplitude": 120.0, "friction_coefficient": 0.3, "contact_stiffness": 1.0e8,
@@ -231,6 +232,39 @@ def test_homogeneity_in_excitation_and_load(no_gravity, lam):
             loads.append(info["radial_load_history"])
             fr.append(info["friction_force_history"])
         runs.append([np.concatenate(x) for x in (tips, loads, fr)])
+    for base, scaled in zip(*runs):
+        err = np.max(np.abs(scaled / lam - base)) / np.max(np.abs(base))
+        assert err < 1e-6
+
+
+@pytest.mark.parametrize("lam", [0.5, 1 / 6])
+def test_homogeneity_holds_through_the_actuators_saturation_when_its_limit_scales(no_gravity, lam):
+    """Schedules whose waveform the actuator clips (peaks up to 37 kN against its 23.7 kN limit):
+    scaled by lam, with the excitation, the centrifugal load and the actuator's max_load scaled
+    by lam too, the whole response scales by lam. The clipped waveform at the low level is then
+    the image of the nominal one (``benchmarks/lookup_contexts.py``: with the limit fixed, the
+    nominal lookup table scaled to 60 or 20 N/m is no longer clipped and plays another waveform)."""
+    om = NOMINAL["rotor_speed"]
+    p_max = ScenarioParams().actuator.max_load
+    runs = []
+    for s in (1.0, lam):
+        env = gym.make(damper_env.CYCLE_ENV_ID, excitation_frequency=23.05,
+                       physics={"actuator": {"max_load": p_max * s}},
+                       contexts={"excitation_amplitude": 120.0 * s, "rotor_speed": om * math.sqrt(s)})
+        e = env.unwrapped
+        env.reset(seed=0)
+        rng = np.random.default_rng(8)
+        tips, loads, cmds = [], [], []
+        for _ in range(10):
+            p0 = rng.uniform(15e3, 21e3) * s
+            c1, s1, c2, s2 = rng.uniform(-8e3, 8e3, 4) * s
+            _, _, _, _, info = env.step(e.action_for_schedule(p0, (c1, c2), (s1, s2)))
+            tips.append(info["tip_history"])
+            loads.append(info["radial_load_history"])
+            cmds.append(info["load_command_history"])
+        runs.append([np.concatenate(x) for x in (tips, loads, cmds)])
+    cmd = runs[1][2]
+    assert np.mean(cmd >= p_max * lam * (1 - 1e-12)) > 0.05  # the limit is reached often: the clip acts
     for base, scaled in zip(*runs):
         err = np.max(np.abs(scaled / lam - base)) / np.max(np.abs(base))
         assert err < 1e-6

@@ -8,6 +8,8 @@ computed by hand), and the documented composition clip(table + clip(residual)).
 
 from __future__ import annotations
 
+import math
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -17,7 +19,12 @@ from agents.policies import ScheduleTablePolicy
 from agents.schedule_oracle import LOOKUP_PATH, load_table
 from damper_env import CYCLE_ENV_ID
 from damper_env.envs import DamperCycleVectorEnv
-from damper_env.envs.feedforward import LOOKUP_TABLE_PATH
+from damper_env.envs.feedforward import (
+    LOOKUP_TABLE_PATH,
+    clipped_schedule,
+    feasible_schedule,
+    schedule_waveform,
+)
 
 WARM = 0.1
 FREQS = [22.4, 23.33, 23.71, 26.0]
@@ -113,3 +120,58 @@ def test_a_dict_table_from_yaml_keys_equals_the_named_one():
     a.reset(seed=0)
     b.reset(seed=0)
     np.testing.assert_array_equal(a.step(np.zeros(5))[0], b.step(np.zeros(5))[0])
+
+
+# ------------------------------------------------------------------ clipped_schedule
+def _clipped_cosine(m, a, p_max):
+    """Closed form of min(m + a cos theta, p_max) (a > 0, m < p_max < m + a): its mean and its
+    cos theta and cos 2 theta coefficients. The excess a (cos theta - cos alpha) over
+    |theta| < alpha, alpha = arccos((p_max - m) / a), integrated term by term."""
+    al = math.acos((p_max - m) / a)
+    s, c = math.sin(al), math.cos(al)
+    mean = m - a / math.pi * (s - al * c)
+    c1 = a - a / math.pi * (al - s * c)
+    c2 = -a / math.pi * (s + math.sin(3 * al) / 3 - c * math.sin(2 * al))
+    return mean, c1, c2
+
+
+@pytest.mark.parametrize("m, a", [(15e3, 12e3), (20e3, 6e3), (21e3, 17e3)])
+def test_clipped_schedule_matches_the_closed_form_of_a_clipped_cosine(m, a):
+    p_max = 23.7e3
+    mean, c1, c2 = _clipped_cosine(m, a, p_max)
+    r = clipped_schedule({"mean": m, "cos": [a, 0.0], "sin": [0.0, 0.0]}, p_max)
+    np.testing.assert_allclose([r["mean"], r["cos"][0], r["cos"][1]], [mean, c1, c2], rtol=0, atol=1e-7 * a)
+    np.testing.assert_allclose(r["sin"], 0.0, atol=1e-7 * a)
+    # the same waveform a quarter cycle later (sin theta): cos theta -> sin theta, cos 2 theta -> -cos 2 theta
+    r = clipped_schedule({"mean": m, "cos": [0.0, 0.0], "sin": [a, 0.0]}, p_max)
+    np.testing.assert_allclose([r["mean"], r["sin"][0], r["cos"][1]], [mean, c1, -c2], rtol=0, atol=1e-7 * a)
+    # clipped below at zero instead: the mirror image, m' = p_max - m
+    r = clipped_schedule({"mean": p_max - m, "cos": [-a, 0.0], "sin": [0.0, 0.0]}, p_max)
+    np.testing.assert_allclose([r["mean"], r["cos"][0], r["cos"][1]], [p_max - mean, -c1, -c2], rtol=0,
+                               atol=1e-7 * a)
+
+
+def test_clipped_schedule_keeps_a_schedule_inside_the_range():
+    s = {"mean": 9e3, "cos": [3e3, -1e3], "sin": [2e3, 5e2]}
+    assert clipped_schedule(s, 23.7e3) == s
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, math.nan, math.inf])
+def test_clipped_schedule_rejects_a_bad_max_load(bad):
+    with pytest.raises(ValueError, match="max_load=.* must be a positive finite number of N"):
+        clipped_schedule({"mean": 1e3}, bad)
+
+
+def test_feasible_schedule_is_inside_the_range_and_a_fixed_point():
+    """A schedule far outside the range (peak 37.6 kN, the nominal table's kind at 23 Hz) comes
+    back inside [0, max_load] at every sample, and a schedule inside is its own feasible one."""
+    p_max = 23.7e3
+    s = {"mean": 21e3, "cos": [-6.2e3, 9.3e3], "sin": [0.5e3, 4.6e3]}
+    assert schedule_waveform(s)[1].max() > 1.5 * p_max
+    r = feasible_schedule(s, p_max)
+    p = schedule_waveform(r)[1]
+    assert p.min() >= 0.0 and p.max() <= p_max
+    assert p.max() > 0.999 * p_max  # it is not shrunk to the mean: the range is used
+    assert feasible_schedule(r, p_max) == r
+    with pytest.raises(ValueError, match="iterations=0 must be an int >= 1"):
+        feasible_schedule(s, p_max, iterations=0)
