@@ -126,7 +126,9 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     zero-gap contacts on a linear structure, scaling the excitation and every load by lam
     scales the response by lam, so a policy on these units sees the same episode at every
     excitation level (tested to 1e-5, ``tests/envs/test_contexts.py``): it need not find the
-    level to scale its loads. A constant action is then a homogeneous feedback law (load in
+    level to scale its loads. That holds while no load reaches max_load, which does not scale:
+    a schedule clipped at one level and not at the other plays another waveform
+    (``benchmarks/lookup_contexts.py``). A constant action is then a homogeneous feedback law (load in
     proportion to the last cycle's amplitude), not a constant load.
 
     The bounds hold provably: the weights are non-negative and sum to T, so
