@@ -210,31 +210,47 @@ def no_gravity(monkeypatch):
     damper_env.envs.sim._RowPhysics._cache.clear()
 
 
+HISTORIES = ("tip_history", "radial_load_history", "friction_force_history", "load_command_history")
+
+
+def _scaled_episodes(lam, frequency, rng_seed, n, mean, harmonic, max_load=None):
+    """Two episodes of ``n`` random schedules (mean load uniform in ``mean``, each harmonic term
+    uniform in +-``harmonic``, N) at scale 1 and ``lam``: the excitation, every load and the
+    centrifugal load (rotor_speed * sqrt(lam)) scaled by the scale, and the actuator's
+    ``max_load`` too when given. Each episode's ``HISTORIES``, concatenated."""
+    om = NOMINAL["rotor_speed"]
+    runs = []
+    for s in (1.0, lam):
+        physics = None if max_load is None else {"actuator": {"max_load": max_load * s}}
+        env = gym.make(damper_env.CYCLE_ENV_ID, excitation_frequency=frequency, physics=physics,
+                       contexts={"excitation_amplitude": 120.0 * s, "rotor_speed": om * math.sqrt(s)})
+        e = env.unwrapped
+        env.reset(seed=0)
+        rng = np.random.default_rng(rng_seed)
+        hist = {k: [] for k in HISTORIES}
+        for _ in range(n):
+            p0 = rng.uniform(*mean) * s
+            c1, s1, c2, s2 = rng.uniform(-harmonic, harmonic, 4) * s
+            _, _, _, _, info = env.step(e.action_for_schedule(p0, (c1, c2), (s1, s2)))
+            for k in HISTORIES:
+                hist[k].append(info[k])
+        runs.append({k: np.concatenate(v) for k, v in hist.items()})
+    return runs
+
+
+def _assert_scaled_by(runs, lam):
+    base, scaled = runs
+    for k in HISTORIES:
+        err = np.max(np.abs(scaled[k] / lam - base[k])) / np.max(np.abs(base[k]))
+        assert err < 1e-6, k
+
+
 @pytest.mark.parametrize("lam", [0.5, 2.0])
 def test_homogeneity_in_excitation_and_load(no_gravity, lam):
     """Contacts with zero initial gap on a linear structure: scaling the excitation and every load
     by lam (the centrifugal load through rotor_speed * sqrt(lam), the actuator schedule by lam)
     scales the whole response by lam, at a fixed damper mass; the settled start scales too."""
-    om = NOMINAL["rotor_speed"]
-    runs = []
-    for s in (1.0, lam):
-        env = gym.make(damper_env.CYCLE_ENV_ID, excitation_frequency=23.6,
-                       contexts={"excitation_amplitude": 120.0 * s, "rotor_speed": om * math.sqrt(s)})
-        e = env.unwrapped
-        env.reset(seed=0)
-        rng = np.random.default_rng(3)
-        tips, loads, fr = [], [], []
-        for _ in range(12):
-            p0 = rng.uniform(3e3, 9e3) * s
-            c1, s1, c2, s2 = rng.uniform(-2e3, 2e3, 4) * s
-            _, _, _, _, info = env.step(e.action_for_schedule(p0, (c1, c2), (s1, s2)))
-            tips.append(info["tip_history"])
-            loads.append(info["radial_load_history"])
-            fr.append(info["friction_force_history"])
-        runs.append([np.concatenate(x) for x in (tips, loads, fr)])
-    for base, scaled in zip(*runs):
-        err = np.max(np.abs(scaled / lam - base)) / np.max(np.abs(base))
-        assert err < 1e-6
+    _assert_scaled_by(_scaled_episodes(lam, 23.6, 3, 12, (3e3, 9e3), 2e3), lam)
 
 
 @pytest.mark.parametrize("lam", [0.5, 1 / 6])
@@ -244,30 +260,10 @@ def test_homogeneity_holds_through_the_actuators_saturation_when_its_limit_scale
     by lam too, the whole response scales by lam. The clipped waveform at the low level is then
     the image of the nominal one (``benchmarks/lookup_contexts.py``: with the limit fixed, the
     nominal lookup table scaled to 60 or 20 N/m is no longer clipped and plays another waveform)."""
-    om = NOMINAL["rotor_speed"]
     p_max = ScenarioParams().actuator.max_load
-    runs = []
-    for s in (1.0, lam):
-        env = gym.make(damper_env.CYCLE_ENV_ID, excitation_frequency=23.05,
-                       physics={"actuator": {"max_load": p_max * s}},
-                       contexts={"excitation_amplitude": 120.0 * s, "rotor_speed": om * math.sqrt(s)})
-        e = env.unwrapped
-        env.reset(seed=0)
-        rng = np.random.default_rng(8)
-        tips, loads, cmds = [], [], []
-        for _ in range(10):
-            p0 = rng.uniform(15e3, 21e3) * s
-            c1, s1, c2, s2 = rng.uniform(-8e3, 8e3, 4) * s
-            _, _, _, _, info = env.step(e.action_for_schedule(p0, (c1, c2), (s1, s2)))
-            tips.append(info["tip_history"])
-            loads.append(info["radial_load_history"])
-            cmds.append(info["load_command_history"])
-        runs.append([np.concatenate(x) for x in (tips, loads, cmds)])
-    cmd = runs[1][2]
-    assert np.mean(cmd >= p_max * lam * (1 - 1e-12)) > 0.05  # the limit is reached often: the clip acts
-    for base, scaled in zip(*runs):
-        err = np.max(np.abs(scaled / lam - base)) / np.max(np.abs(base))
-        assert err < 1e-6
+    runs = _scaled_episodes(lam, 23.05, 8, 10, (15e3, 21e3), 8e3, max_load=p_max)
+    assert np.mean(runs[1]["load_command_history"] >= p_max * lam * (1 - 1e-12)) > 0.05  # the clip acts
+    _assert_scaled_by(runs, lam)
 
 
 def test_passive_optimum_load_scales_with_the_excitation():
