@@ -482,7 +482,13 @@ def learning_pilots() -> str:
                                      "target entropy −20, nominal point",
              "rplmax_residual_nominal": "the same with reward_blades=\"max\"",
              "rplmaxslow_residual_nominal": "the same with reward_blades=\"max\", the actor's learning rate ÷ 10",
-             "crossq_nominal": "CrossQ (sb3-contrib) in place of SAC, nominal point"}
+             "crossq_nominal": "CrossQ (sb3-contrib) in place of SAC, nominal point",
+             "maxlong_nominal": "reward_blades=\"max\", twice as long, learning rate decaying linearly to 0, "
+                                "nominal point",
+             "peakmax_nominal": "reward_blades=\"max\", 9 episodes in 10 in the resonance window, nominal point",
+             "peakrplmax_residual_nominal": "residual on the table, started at it, critic first, "
+                                            "reward_blades=\"max\", 9 episodes in 10 in the resonance window, "
+                                            "nominal point"}
     rows = []
     for r in d["runs"].values():
         if "contexts" in r:

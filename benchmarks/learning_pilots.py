@@ -20,6 +20,13 @@ the commands); its name says which:
   default reward; ``rplmax_residual_nominal_seed*``: the same with ``reward_blades="max"``;
   ``rplmaxslow_residual_nominal_seed*``: that with the actor's learning rate a tenth of the
   critic's (``actor_lr_scale=0.1``);
+* ``maxlong_nominal_seed*``: the ``maxblade`` pilot trained twice as long (80k decisions) with
+  the learning rate decaying linearly to 0 (``lin_1e-3``), issue 23's "longer training or a
+  schedule on the learning rate";
+* ``peakmax_nominal_seed*`` and ``peakrplmax_residual_nominal_seed*``: the ``maxblade`` and
+  ``rplmax_residual`` pilots with ``resonance_fraction=0.9`` (nine episodes in ten drawn in the
+  22.75-24.25 Hz resonance window, instead of one in two): frequency sampling weighted where
+  the band peak lies (its evaluation episodes are drawn the same way);
 * ``crossq_nominal_seed*``: CrossQ (sb3-contrib, ``agents/hyperparams/crossq.yml``) in place of
   SAC on the nominal-only variant: no target networks, batch renormalisation in the critic,
   the actor every third step (issue 20's and issue 23's candidate).
