@@ -483,6 +483,7 @@ def learning_pilots() -> str:
              "rplmax_residual_nominal": "the same with reward_blades=\"max\"",
              "rplmaxslow_residual_nominal": "the same with reward_blades=\"max\", the actor's learning rate ÷ 10",
              "crossq_nominal": "CrossQ (sb3-contrib) in place of SAC, nominal point",
+             "tqc_nominal": "TQC (sb3-contrib) in place of SAC, nominal point",
              "maxlong_nominal": "reward_blades=\"max\", twice as long, learning rate decaying linearly to 0, "
                                 "nominal point",
              "peakmax_nominal": "reward_blades=\"max\", 9 episodes in 10 in the resonance window, nominal point",

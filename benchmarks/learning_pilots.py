@@ -29,7 +29,10 @@ the commands); its name says which:
   the band peak lies (its evaluation episodes are drawn the same way);
 * ``crossq_nominal_seed*``: CrossQ (sb3-contrib, ``agents/hyperparams/crossq.yml``) in place of
   SAC on the nominal-only variant: no target networks, batch renormalisation in the critic,
-  the actor every third step (issue 20's and issue 23's candidate).
+  the actor every third step (issue 20's and issue 23's candidate);
+* ``tqc_nominal_seed*``: TQC (sb3-contrib, ``agents/hyperparams/tqc.yml``) in place of SAC on
+  the nominal-only variant: distributional critics whose target drops the top quantiles
+  (issue 23's other candidate).
 
 For each model:
 

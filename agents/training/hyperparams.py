@@ -23,9 +23,11 @@ from .envs import DEFAULT_ENV_ID
 __all__ = ["ALGOS", "HYPER_DIR", "ConfigError", "parse_kv", "algo_class", "default_env_for", "load_hyperparams",
            "check_hyperparams", "build_model_kwargs"]
 
-#: the algorithms that train.py trains and evaluate.py loads: SB3's, and CrossQ from sb3-contrib
-#: (an optional extra: ``pip install -e ".[contrib]"``)
-ALGOS = ("sac", "td3", "ppo", "crossq")
+#: the algorithms that train.py trains and evaluate.py loads: SB3's, and CrossQ and TQC from
+#: sb3-contrib (an optional extra: ``pip install -e ".[contrib]"``)
+ALGOS = ("sac", "td3", "ppo", "crossq", "tqc")
+#: the sb3-contrib algorithms of ALGOS, by their class names
+_CONTRIB = {"crossq": "CrossQ", "tqc": "TQC"}
 HYPER_DIR = Path(__file__).resolve().parents[1] / "hyperparams"
 
 # zoo keys that are not SB3 constructor kwargs
@@ -68,13 +70,13 @@ def parse_kv(items, what: str) -> dict:
 def algo_class(algo: str):
     from stable_baselines3 import PPO, SAC, TD3
 
-    if algo == "crossq":
+    if algo in _CONTRIB:
         try:
-            from sb3_contrib import CrossQ
+            import sb3_contrib
         except ImportError:
-            raise ConfigError("algo 'crossq' needs sb3-contrib, which is not installed: "
+            raise ConfigError(f"algo {algo!r} needs sb3-contrib, which is not installed: "
                               "pip install -e \".[contrib]\"") from None
-        return CrossQ
+        return getattr(sb3_contrib, _CONTRIB[algo])
     try:
         return {"sac": SAC, "td3": TD3, "ppo": PPO}[algo]
     except KeyError:
@@ -187,7 +189,7 @@ def check_hyperparams(algo: str, hp: dict) -> None:
     """Check the known numeric and categorical hyperparameters; raise :class:`ConfigError`."""
     for key, value in hp.items():
         if key == "ent_coef":
-            if algo in ("sac", "crossq"):
+            if algo in ("sac", "crossq", "tqc"):
                 ok, allowed = (_is_num(value) and value >= 0) or _auto_coef(value), \
                     "'auto', 'auto_<number > 0>' or a number >= 0"
             else:

@@ -27,7 +27,7 @@ def versions() -> dict:
            "torch": str(torch.__version__), "python": sys.version.split()[0]}
     for name in ("gymnasium", "numpy", "scipy", "numba", "ray"):
         out[name] = _dist_version(name)
-    contrib = _dist_version("sb3-contrib")  # the optional extra (train.py --algo crossq)
+    contrib = _dist_version("sb3-contrib")  # the optional extra (train.py --algo crossq or tqc)
     if contrib is not None:
         out["sb3_contrib"] = contrib
     return out

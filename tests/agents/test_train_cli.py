@@ -267,7 +267,7 @@ def test_wheel_contains_package_data_and_license(tmp_path):
     (whl,) = (tmp_path / "w").glob("damper_env-*.whl")
     names = zipfile.ZipFile(whl).namelist()
     assert "agents/tuned_laws.json" in names
-    for algo in ("sac", "td3", "ppo", "crossq"):
+    for algo in training.ALGOS:
         assert f"agents/hyperparams/{algo}.yml" in names
     assert any(n.endswith("dist-info/licenses/LICENSE") or n.endswith("dist-info/LICENSE") for n in names)
     meta = zipfile.ZipFile(whl).read(next(n for n in names if n.endswith("dist-info/METADATA"))).decode()
@@ -333,13 +333,30 @@ def test_off_policy_budget_rounds_up_to_whole_vector_steps():
     venv.close()
 
 
-def test_crossq_without_sb3_contrib_is_refused_with_the_install_command(monkeypatch, tmp_path):
+@pytest.mark.parametrize("algo", ["crossq", "tqc"])
+def test_contrib_algos_without_sb3_contrib_are_refused_with_the_install_command(monkeypatch, tmp_path, algo):
     monkeypatch.setitem(sys.modules, "sb3_contrib", None)  # import sb3_contrib raises ImportError
-    with pytest.raises(training.ConfigError, match=r"algo 'crossq' needs sb3-contrib.*pip install -e \"\.\[contrib\]\""):
-        training.algo_class("crossq")
-    with pytest.raises(SystemExit, match="error: algo 'crossq' needs sb3-contrib"):
-        train.main(["--algo", "crossq", "--log-dir", str(tmp_path), *TINY])
-    assert not (tmp_path / "crossq").exists()
+    with pytest.raises(training.ConfigError, match=rf"algo '{algo}' needs sb3-contrib.*pip install -e \"\.\[contrib\]\""):
+        training.algo_class(algo)
+    with pytest.raises(SystemExit, match=f"error: algo '{algo}' needs sb3-contrib"):
+        train.main(["--algo", algo, "--log-dir", str(tmp_path), *TINY])
+    assert not (tmp_path / algo).exists()
+
+
+def test_tqc_takes_its_yaml_and_saves_a_tqc_model(tmp_path):
+    """tqc.yml's settings reach the model (2 critics of 25 quantiles, 2 dropped per critic,
+    [64, 64] nets), and evaluate.py's loader reads the run back."""
+    sb3_contrib = pytest.importorskip("sb3_contrib")
+    from agents.evaluation.models import load_model
+
+    run = train.main(["--algo", "tqc", "--seed", "1", "--log-dir", str(tmp_path), *TINY, "learning_starts=100",
+                      "batch_size=32"])
+    cfg = yaml.safe_load((run / "config.yml").read_text())
+    assert cfg["algo"] == "tqc" and cfg["env_id"] == training.DEFAULT_ENV_ID
+    model, algo, _, _ = load_model(run / "model.zip", cfg)
+    assert isinstance(model, sb3_contrib.TQC) and algo == "tqc"
+    assert model.top_quantiles_to_drop_per_net == 2
+    assert model.critic.n_quantiles == 25 and model.critic.n_critics == 2
 
 
 def test_crossq_takes_its_yaml_and_saves_a_crossq_model(tmp_path):
