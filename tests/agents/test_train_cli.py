@@ -333,6 +333,19 @@ def test_off_policy_budget_rounds_up_to_whole_vector_steps():
     venv.close()
 
 
+def _train_and_load(tmp_path, algo):
+    """A tiny train.py run of ``algo`` on the default env, read back by evaluate.py's loader."""
+    from agents.evaluation.models import load_model
+
+    run = train.main(["--algo", algo, "--seed", "1", "--log-dir", str(tmp_path), *TINY, "learning_starts=100",
+                      "batch_size=32"])
+    cfg = yaml.safe_load((run / "config.yml").read_text())
+    assert cfg["algo"] == algo and cfg["env_id"] == training.DEFAULT_ENV_ID
+    model, loaded, _, _ = load_model(run / "model.zip", cfg)
+    assert loaded == algo
+    return model
+
+
 @pytest.mark.parametrize("algo", ["crossq", "tqc"])
 def test_contrib_algos_without_sb3_contrib_are_refused_with_the_install_command(monkeypatch, tmp_path, algo):
     monkeypatch.setitem(sys.modules, "sb3_contrib", None)  # import sb3_contrib raises ImportError
@@ -347,14 +360,8 @@ def test_tqc_takes_its_yaml_and_saves_a_tqc_model(tmp_path):
     """tqc.yml's settings reach the model (2 critics of 25 quantiles, 2 dropped per critic,
     [64, 64] nets), and evaluate.py's loader reads the run back."""
     sb3_contrib = pytest.importorskip("sb3_contrib")
-    from agents.evaluation.models import load_model
-
-    run = train.main(["--algo", "tqc", "--seed", "1", "--log-dir", str(tmp_path), *TINY, "learning_starts=100",
-                      "batch_size=32"])
-    cfg = yaml.safe_load((run / "config.yml").read_text())
-    assert cfg["algo"] == "tqc" and cfg["env_id"] == training.DEFAULT_ENV_ID
-    model, algo, _, _ = load_model(run / "model.zip", cfg)
-    assert isinstance(model, sb3_contrib.TQC) and algo == "tqc"
+    model = _train_and_load(tmp_path, "tqc")
+    assert isinstance(model, sb3_contrib.TQC)
     assert model.top_quantiles_to_drop_per_net == 2
     assert model.critic.n_quantiles == 25 and model.critic.n_critics == 2
 
@@ -363,14 +370,8 @@ def test_crossq_takes_its_yaml_and_saves_a_crossq_model(tmp_path):
     """crossq.yml's CrossQ settings reach the model (no target networks, the actor every third
     step, the critic wider than the actor), and evaluate.py's loader reads the run back."""
     sb3_contrib = pytest.importorskip("sb3_contrib")
-    from agents.evaluation.models import load_model
-
-    run = train.main(["--algo", "crossq", "--seed", "1", "--log-dir", str(tmp_path), *TINY, "learning_starts=100",
-                      "batch_size=32"])
-    cfg = yaml.safe_load((run / "config.yml").read_text())
-    assert cfg["algo"] == "crossq" and cfg["env_id"] == training.DEFAULT_ENV_ID
-    model, algo, _, _ = load_model(run / "model.zip", cfg)
-    assert isinstance(model, sb3_contrib.CrossQ) and algo == "crossq"
+    model = _train_and_load(tmp_path, "crossq")
+    assert isinstance(model, sb3_contrib.CrossQ)
     assert model.policy_delay == 3 and not hasattr(model, "critic_target")
     widths = [m.out_features for m in model.critic.modules() if isinstance(m, __import__("torch").nn.Linear)]
     assert 256 in widths and max(m.out_features for m in model.actor.latent_pi if hasattr(m, "out_features")) == 64
