@@ -189,7 +189,7 @@ def check_hyperparams(algo: str, hp: dict) -> None:
     """Check the known numeric and categorical hyperparameters; raise :class:`ConfigError`."""
     for key, value in hp.items():
         if key == "ent_coef":
-            if algo in ("sac", "crossq", "tqc"):
+            if algo == "sac" or algo in _CONTRIB:  # SAC and its contrib relatives take "auto"
                 ok, allowed = (_is_num(value) and value >= 0) or _auto_coef(value), \
                     "'auto', 'auto_<number > 0>' or a number >= 0"
             else:
