@@ -437,7 +437,7 @@ def lookup_table() -> str:
 
 def lookup_contexts() -> str:
     d = load(LOOKUP_CONTEXTS)
-    cols = ("nominal_table", "scaled_table", "feasible_scaled_table", "limit_scaled_table")
+    cols = ("nominal_table", "scaled_table", "feasible_scaled_table", "limit_scaled_table", "adaptive_table")
     rows = []
     for e in d["contexts"]:
         c = e["context"]
@@ -451,7 +451,9 @@ def lookup_contexts() -> str:
                  "", pct(mean(lambda e: e["sac_iqm_vs_passive_optimum_pct"])),
                  pct(mean(lambda e: e["synchronous_modulation_vs_passive_optimum_pct"]))])
     return table(["split", "context", "nominal table", "scaled table", "feasible table, scaled",
-                  "scaled table, actuator limit scaled too (diagnostic)", "its load gain", "SAC default, IQM",
+                  "scaled table, actuator limit scaled too (diagnostic)",
+                  "level-adaptive table (blind: estimates the level from the response)", "its load gain",
+                  "SAC default, IQM",
                   "synchronous law, nominal tuning"], rows)
 
 

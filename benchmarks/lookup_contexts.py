@@ -27,7 +27,12 @@ env with the context's single values:
   {"max_load": ...}}``), so that its clipped waveform is the image of the nominal one. Where only
   the excitation differs from the nominal context it reproduces the nominal response times the
   gain, up to gravity and the settled start (``tests/envs/test_contexts.py`` checks the exact
-  case, gravity off).
+  case, gravity off);
+* ``adaptive table``: ``feedforward="adaptive_lookup"`` with the zero residual, a controller
+  blind to the context like the nominal table: every 8 cycles it estimates the excitation level
+  from the larger blade's 1x response, through a calibration of the table at the nominal point
+  (``python -m agents.level_calibration``), and scales the table's loads and its own ceiling
+  of the command by the estimate, at most 1 (``damper_env.envs.feedforward.LevelAdaptiveTable``).
 
 Each band peak is given against that context's passive optimum (re-sized for it) and beside
 the default agents' IQM and the tuned synchronous law there, all read from
@@ -41,14 +46,19 @@ import json
 import time
 from pathlib import Path
 
+import numpy as np
+
 from agents.evaluation import EvalSettings
 from agents.evaluation.context_report import context_entry
 from agents.evaluation.contexts import CONTEXT_GRID, context_frequency_grid
 from agents.evaluation.models import evaluate_lookup_table
 from agents.evaluation.protocol import scenario_for
+from agents.evaluation.rollouts import evaluate_cycle_policy
+from agents.policies import ConstantPolicy
 from agents.schedule_oracle import LOOKUP_PATH, load_table
 from damper_env.envs.contexts import nominal_context
 from damper_env.envs.feedforward import feasible_schedule, schedule_waveform
+from damper_env.envs.per_cycle import SemiActiveDamperCycleEnv
 
 ROOT = Path(__file__).resolve().parents[1]
 ENVELOPE = ROOT / "docs" / "results" / "envelope" / "summary.json"
@@ -71,6 +81,7 @@ def main(argv=None) -> dict:
     nominal = nominal_context(scenario_for({}))
     f, b = context_frequency_grid()
     committed = json.loads(ENVELOPE.read_text())["contexts"]
+    zero = np.zeros(SemiActiveDamperCycleEnv().action_space.shape)  # the adaptive table's zero residual
     saturated = []
     for fq, s in table.items():
         p = schedule_waveform(s)[1]
@@ -98,11 +109,17 @@ def main(argv=None) -> dict:
             entry[name] = {"band_peak_m": fr.band_peak, "peak_frequency_hz": fr.peak_frequency,
                            "vs_passive_optimum_pct": 100.0 * (fr.band_peak / ref - 1.0),
                            "tip_amplitude_m": [float(x) for x in fr.tip_amplitude]}
+        fr = evaluate_cycle_policy(ConstantPolicy(zero), f, b, EvalSettings(),
+                                   {"contexts": ctx, "feedforward": "adaptive_lookup"}, name="adaptive_table")
+        entry["adaptive_table"] = {"band_peak_m": fr.band_peak, "peak_frequency_hz": fr.peak_frequency,
+                                   "vs_passive_optimum_pct": 100.0 * (fr.band_peak / ref - 1.0),
+                                   "tip_amplitude_m": [float(x) for x in fr.tip_amplitude]}
         out["contexts"].append(entry)
         print(f"{split:13s} {ctx}: nominal table {entry['nominal_table']['vs_passive_optimum_pct']:+.1f} %, scaled "
               f"{entry['scaled_table']['vs_passive_optimum_pct']:+.1f} %, feasible scaled "
               f"{entry['feasible_scaled_table']['vs_passive_optimum_pct']:+.1f} %, limit scaled "
-              f"{entry['limit_scaled_table']['vs_passive_optimum_pct']:+.1f} %, SAC IQM "
+              f"{entry['limit_scaled_table']['vs_passive_optimum_pct']:+.1f} %, adaptive "
+              f"{entry['adaptive_table']['vs_passive_optimum_pct']:+.1f} %, SAC IQM "
               f"{entry['sac_iqm_vs_passive_optimum_pct']:+.1f} %", flush=True)
     out["wall_time_s"] = round(time.time() - t0, 1)
     Path(args.out).write_text(json.dumps(out, indent=1))

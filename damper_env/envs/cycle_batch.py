@@ -29,7 +29,7 @@ from .cycle import (
     play_schedule_reference,
     sample_rows,
 )
-from .feedforward import feedforward_table
+from .feedforward import LEVEL_AVERAGE, LEVEL_EVERY, LevelAdaptiveTable, feedforward_table, scaled_actions
 from .sim import OBS_FREQUENCY, OBS_LOAD, DamperSim, obs_space
 
 __all__ = ["CycleBatch", "cycle_obs_space", "CONTROL_PERIOD", "LEVEL_FLOOR", "LEVEL_CEILING", "LEVEL_TIP_BOUND",
@@ -135,6 +135,16 @@ class CycleBatch:
             raise ValueError(f"feedforward={feedforward!r:.60} is a table of the force actuator's load schedules; "
                              "actuation='brake' sets a clamp force, so it takes feedforward=None")
         self.feedforward = feedforward_table(feedforward, harmonics, self.action_for_schedule)
+        #: the level-adaptive table's state: each env's gain, its last LEVEL_AVERAGE 1x amplitudes
+        #: (m) and its ceiling of the commanded load (N; max_load unless the table lowers it)
+        self.adaptive = isinstance(self.feedforward, LevelAdaptiveTable)
+        if self.adaptive and level_normalized:
+            raise ValueError("feedforward='adaptive_lookup' scales the loads by its own level estimate; it takes "
+                             "level_normalized=False (got True)")
+        self.ff_gain = np.ones(n)
+        self.ff_level = np.ones(n)  # the last level estimate
+        self.ff_amplitude = np.zeros((n, LEVEL_AVERAGE))
+        self.clip_load = np.full(n, float(self.sim.max_load))
 
     # -------------------------------------------------------------------- reset
     def begin(self, i: int, frequency: float, start: str, ctx: dict | None) -> None:
@@ -155,6 +165,9 @@ class CycleBatch:
         self.cycle[i] = 0
         self.prev[i] = self.passive_action(i)
         self.gain[i] = 1.0  # the reset's cycle plays the passive load as it is
+        self.ff_gain[i] = 1.0
+        self.ff_level[i] = 1.0
+        self.clip_load[i] = self.sim.max_load
         self.carry[i, 1] = sample_rows(sim.meas[i : i + 1], sim.states[i : i + 1, self.root_cols], self.coef)[0]
         self.n_carry[i] = 1
 
@@ -173,7 +186,11 @@ class CycleBatch:
         frequency plus ``a``, clipped (``damper_env.envs.feedforward``)."""
         if self.feedforward is None:
             return a
-        return np.clip(self.feedforward(self.frequency[rows]) + a, -1.0, 1.0)
+        ff = self.feedforward(self.frequency[rows])
+        if self.adaptive:
+            ff = scaled_actions(ff, self.ff_gain[rows])
+            self.clip_load[rows] = self.ff_gain[rows] * self.sim.max_load
+        return np.clip(ff + a, -1.0, 1.0)
 
     def passive_action(self, i: int = 0) -> np.ndarray:
         """The action that holds env ``i``'s passive (centrifugal minus gravity) load, zero harmonics."""
@@ -223,6 +240,21 @@ class CycleBatch:
         self.prev[rows] = a
         self._observe(rows)
         self._buf = (meas, samples, cmds)
+        if self.adaptive:
+            self._adapt(rows)
+
+    def _adapt(self, rows: np.ndarray) -> None:
+        """The level-adaptive table's update after a cycle of ``rows``: keep the larger blade's 1x
+        tip amplitude, and every LEVEL_EVERY cycles since the reset set the gain to the level
+        that the mean of the last LEVEL_AVERAGE explains (``LevelAdaptiveTable.next_gain``)."""
+        f = self._feats[rows]
+        amp = TIP_REF * np.maximum(np.hypot(f[:, 0], f[:, 1]), np.hypot(f[:, 2], f[:, 3]))
+        c = self.cycle[rows]
+        self.ff_amplitude[rows, (c - 1) % LEVEL_AVERAGE] = amp
+        due = rows[(c % LEVEL_EVERY == 0) & (c >= LEVEL_EVERY)]
+        if due.size:
+            self.ff_level[due], self.ff_gain[due] = self.feedforward.next_gain(
+                self.frequency[due], self.ff_amplitude[due].mean(axis=1), self.ff_gain[due], self.ff_level[due])
 
     def physics(self, a: np.ndarray, rows: np.ndarray):
         """The physics of ``play``: the schedules of ``a`` through the next cycle of each env in
@@ -255,7 +287,7 @@ class CycleBatch:
             core.play_cycles(model, sim.states, sim.command, sim.exc, sim.cfg.substeps, sim.msq, sim.tip_mean,
                              sim.mean_rate, statics, sim.meas, obs_map, sim.obs, sim.dissipative, sim.semi_active,
                              f_c, p0, cs, ss, max_load, OBS_LOAD, self.root_cols, sel, n_steps[pos[sel]], meas, roots,
-                             obs_load, cmds)
+                             obs_load, cmds, self.clip_load)
         return n_steps, meas, roots, obs_load, cmds
 
     def play_reference(self, actions: np.ndarray, rows: np.ndarray) -> None:
@@ -265,6 +297,8 @@ class CycleBatch:
         before the compiled path. The reference that ``play`` is tested against."""
         if self.n_env != 1 or rows.tolist() != [0]:
             raise ValueError(f"play_reference runs a batch of one env (rows [0]); got n_env={self.n_env}, rows={rows}")
+        if self.adaptive:
+            raise ValueError("play_reference clips at max_load; it does not play the level-adaptive table's ceiling")
         a = np.asarray(actions, float).reshape(1, self.n_act)
         n = int(self.steps_of(rows)[0])
         meas, roots, obs_load, cmds = play_schedule_reference(self.sim, a[0], n, list(self.root_cols),
@@ -390,6 +424,8 @@ class CycleBatch:
         info["mean_square_root_stress"] = self.mss[i].copy()
         info["cycle_steps"] = int(self.steps[i])
         info["cycle"] = int(self.cycle[i] - 1)
+        if self.adaptive:
+            info["feedforward_gain"] = float(self.ff_gain[i])
         info.update(self.histories(i))
         return info
 
@@ -401,5 +437,7 @@ class CycleBatch:
         info["mean_square_root_stress"] = self.mss.copy()
         info["cycle_steps"] = self.steps.copy()
         info["cycle"] = self.cycle - 1
+        if self.adaptive:
+            info["feedforward_gain"] = self.ff_gain.copy()
         info.update(self.batch_histories())
         return info

@@ -11,6 +11,10 @@ model-based feedforward. ``feedforward="lookup"`` is the committed table ``data/
 the ``optimal_periodic_schedule`` oracle of the nominal point at 30 frequencies off the
 evaluation grid (``python -m agents.schedule_oracle --lookup``), the table that the
 ``optimal_schedule_table`` row of ``evaluate.py`` plays open loop.
+
+``feedforward="adaptive_lookup"`` plays the same table scaled to the response level
+(``LevelAdaptiveTable``): every ``LEVEL_EVERY`` cycles the env estimates the excitation level
+from the blades' 1x response and scales the table's loads, and the actuator's ceiling, by it.
 """
 
 from __future__ import annotations
@@ -22,13 +26,21 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["LOOKUP_TABLE_PATH", "FEEDFORWARD_NAMES", "FeedforwardTable", "load_schedule_table", "schedule_table",
-           "feedforward_table", "schedule_waveform", "clipped_schedule", "feasible_schedule"]
+__all__ = ["LOOKUP_TABLE_PATH", "LEVEL_CALIBRATION_PATH", "LevelAdaptiveTable", "FEEDFORWARD_NAMES", "FeedforwardTable", "load_schedule_table", "schedule_table",
+           "feedforward_table", "scaled_actions", "load_level_calibration", "schedule_waveform", "clipped_schedule", "feasible_schedule"]
 
 #: the nominal lookup table (its rows: frequency_hz, schedule_N), written by agents.schedule_oracle --lookup
 LOOKUP_TABLE_PATH = Path(__file__).with_name("data") / "lookup_schedules.json"
-#: the named tables that ``feedforward`` accepts
-FEEDFORWARD_NAMES = {"lookup": LOOKUP_TABLE_PATH}
+#: the level calibration of the nominal table, written by ``python -m agents.level_calibration``
+LEVEL_CALIBRATION_PATH = Path(__file__).with_name("data") / "lookup_level_calibration.json"
+#: the named tables that ``feedforward`` accepts (``adaptive_lookup``: the same table, level-adaptive)
+FEEDFORWARD_NAMES = {"lookup": LOOKUP_TABLE_PATH, "adaptive_lookup": LOOKUP_TABLE_PATH}
+#: the level-adaptive table: its gain is re-estimated every LEVEL_EVERY cycles from the mean
+#: 1x amplitude of the last LEVEL_AVERAGE cycles, and kept in [LEVEL_GAIN_MIN, LEVEL_GAIN_MAX]
+LEVEL_EVERY = 8
+LEVEL_AVERAGE = 3
+LEVEL_GAIN_MIN = 0.05
+LEVEL_GAIN_MAX = 1.0
 
 
 def load_schedule_table(path) -> dict:
@@ -87,15 +99,129 @@ def schedule_table(value, harmonics: int, action_for_schedule, name: str = "tabl
     return FeedforwardTable(freqs, np.array([r[1] for r in rows], float))
 
 
+@dataclass(frozen=True, eq=False)
+class LevelAdaptiveTable(FeedforwardTable):
+    """The nominal table scaled to the response level, blind to the context.
+
+    Zero-gap contacts on a linear structure are homogeneous in (excitation, load): at an
+    excitation level lambda (relative to the nominal one), the table's loads times g with the
+    actuator's ceiling times g give the nominal response to the table scaled by r = g / lambda
+    (ceiling r max_load), times lambda. The calibration holds that nominal response,
+    ``amplitude[j, i]`` (m: the larger blade's 1x tip amplitude in steady state) at ``ratios[j]``
+    and ``cal_frequencies[i]``. Under gain g the env measures A; A / g = R(r) / r, decreasing in
+    r, gives r and so lambda = g / r (``level``), and the next gain is lambda, clipped to
+    [LEVEL_GAIN_MIN, LEVEL_GAIN_MAX]. The ceiling LEVEL_GAIN_MAX = 1: above the nominal level the
+    actuator's own limit binds, the calibrated family no longer holds, and a gain above 1 runs
+    away at 23.2 Hz (the scaled load saturates and the response stays high); the nominal table
+    does well there anyway (``benchmarks/lookup_contexts.py``).
+
+    The calibration is interpolated in frequency only between calibration frequencies that share
+    the query's nearest table entry: the response jumps where the table switches entries (at
+    the midpoints between them, which the 0.1 Hz grids hit), and a blend across the jump is
+    neither entry's. Other contexts (mu, contact stiffness) are not on the family: the
+    estimate is then the level of the nominal-mu response that matches, not a measurement of mu.
+    """
+
+    cal_frequencies: np.ndarray = None
+    ratios: np.ndarray = None
+    amplitude: np.ndarray = None
+
+    def level(self, frequency, amplitude, gain, previous=1.0) -> np.ndarray:
+        """The excitation level lambda (relative to the nominal) that explains the 1x amplitude
+        ``amplitude`` (m) measured under ``gain`` at ``frequency`` (Hz); arrays of one length.
+
+        R(r) / r is decreasing in r at most frequencies, but not everywhere: at the table's
+        saturated entries (22.95-23.15 Hz) it rises again between r = 1 and 1.45, where the
+        heavier load sticks the damper. Of the ratios that explain the measurement (the crossings
+        of the piecewise-linear log R(r)/r with log(A/g)), the one nearest (in log r) to
+        gain / ``previous`` (the last estimate, the ratio the gain was set for) is taken; a
+        measurement outside the calibrated range takes the nearest end."""
+        f = np.atleast_1d(np.asarray(frequency, float))
+        g = np.broadcast_to(np.asarray(gain, float), f.shape)
+        prev = np.broadcast_to(np.asarray(previous, float), f.shape)
+        y = np.log(np.maximum(np.atleast_1d(np.asarray(amplitude, float)), 1e-300) / g)
+        entry = self._entry(f)
+        cal_entry = self._entry(self.cal_frequencies)
+        log_r = np.log(self.ratios)
+        out = np.empty(f.size)
+        for i in range(f.size):
+            sel = np.flatnonzero(cal_entry == entry[i])
+            if sel.size == 0:
+                sel = np.arange(self.cal_frequencies.size)
+            ly = _interp_linear(f[i], self.cal_frequencies[sel], np.log(self.amplitude[:, sel])) - log_r
+            out[i] = g[i] / math.exp(_nearest_crossing(log_r, ly, y[i], math.log(g[i] / prev[i])))
+        return out
+
+    def next_gain(self, frequency, amplitude, gain, previous=1.0) -> tuple[np.ndarray, np.ndarray]:
+        """(the level estimate, the gain for the next cycles: the level clipped to
+        [LEVEL_GAIN_MIN, LEVEL_GAIN_MAX])."""
+        lam = self.level(frequency, amplitude, gain, previous)
+        return lam, np.clip(lam, LEVEL_GAIN_MIN, LEVEL_GAIN_MAX)
+
+    def _entry(self, f: np.ndarray) -> np.ndarray:
+        return np.abs(np.asarray(f, float)[:, None] - self.frequencies[None, :]).argmin(axis=1)
+
+
+def _interp_linear(x: float, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """Each row of ``ys`` (rows x len(xs)) at ``x``: linear between the two nearest ``xs`` (which
+    may both lie on one side: then extrapolated linearly), or the one value if there is one."""
+    if xs.size == 1:
+        return ys[:, 0].copy()
+    k = np.argsort(np.abs(xs - x), kind="stable")[:2]
+    (x0, x1), (y0, y1) = xs[k], (ys[:, k[0]], ys[:, k[1]])
+    return y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+
+
+def _nearest_crossing(x: np.ndarray, y: np.ndarray, target: float, ref: float) -> float:
+    """The x where the piecewise-linear y(x) equals ``target`` nearest to ``ref``; with no
+    crossing, the end of x whose y is nearest to ``target`` (y decreasing overall: a target above
+    every y gives the smallest x)."""
+    d = y - target
+    best, best_dist = None, math.inf
+    for k in range(x.size - 1):
+        if d[k] == 0.0 or d[k] * d[k + 1] < 0.0:
+            xc = x[k] + (x[k + 1] - x[k]) * d[k] / (d[k] - d[k + 1]) if d[k] != d[k + 1] else x[k]
+            if abs(xc - ref) < best_dist:
+                best, best_dist = xc, abs(xc - ref)
+    if d[-1] == 0.0 and abs(x[-1] - ref) < best_dist:
+        best = x[-1]
+    if best is None:
+        best = x[0] if target > y.max() else x[-1] if target < y.min() else x[int(np.argmin(np.abs(d)))]
+    return float(best)
+
+
+def scaled_actions(actions: np.ndarray, gain: np.ndarray) -> np.ndarray:
+    """The actions whose schedules are those of ``actions`` with every load times ``gain`` (the
+    action maps the mean load affinely, a = 2 P / max_load - 1, and the harmonics linearly)."""
+    out = np.array(actions, float)
+    g = np.asarray(gain, float)
+    out[:, 0] = g * (out[:, 0] + 1.0) - 1.0
+    out[:, 1:] *= g[:, None]
+    return out
+
+
+def load_level_calibration(path=LEVEL_CALIBRATION_PATH) -> dict:
+    """The calibration file's arrays: ``frequencies_hz``, ``ratios``, ``amplitude_m`` (ratios x frequencies)."""
+    data = json.loads(Path(path).read_text())
+    return {"frequencies_hz": np.array(data["frequencies_hz"], float), "ratios": np.array(data["ratios"], float),
+            "amplitude_m": np.array(data["amplitude_m"], float)}
+
+
 def feedforward_table(value, harmonics: int, action_for_schedule) -> FeedforwardTable | None:
     """``feedforward`` checked: None, a name of ``FEEDFORWARD_NAMES`` or a dict {frequency Hz:
-    schedule}; the table's actions through ``action_for_schedule(mean, cos, sin)``, clipped to [-1, 1]."""
+    schedule}; the table's actions through ``action_for_schedule(mean, cos, sin)``, clipped to [-1, 1].
+    ``"adaptive_lookup"`` gives a ``LevelAdaptiveTable`` with its calibration."""
     if value is None:
         return None
     if isinstance(value, str):
         if value not in FEEDFORWARD_NAMES:
             raise ValueError(f"feedforward={value!r} must be None, one of {list(FEEDFORWARD_NAMES)} or a dict "
                              "{frequency Hz: {'mean': N, 'cos': [...], 'sin': [...]}}")
+        if value == "adaptive_lookup":
+            base = feedforward_table("lookup", harmonics, action_for_schedule)
+            cal = load_level_calibration()
+            return LevelAdaptiveTable(base.frequencies, base.actions, cal["frequencies_hz"], cal["ratios"],
+                                      cal["amplitude_m"])
         value = load_schedule_table(FEEDFORWARD_NAMES[value])
     if not isinstance(value, dict) or not value:
         raise ValueError(f"feedforward={value!r:.80} must be None, one of {list(FEEDFORWARD_NAMES)} or a non-empty "

@@ -672,11 +672,12 @@ def _step_args(model: DamperModel, states, command, exc, n_sub, msq, tip_mean, m
 @numba.njit(cache=True)
 def _play_cycle(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc,
                 msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay, brk,
-                semi_active, f_cmd, p0, cs, ss, max_load, i_sin, i_cos, i_load, root_cols, limit,
+                semi_active, f_cmd, p0, cs, ss, max_load, clip_load, i_sin, i_cos, i_load, root_cols, limit,
                 out_meas, out_roots, out_obs_load, out_cmds):
     """``n`` control periods of one env under the schedule P(theta) = p0 + sum_k cs[k] cos (k+1)
     theta + ss[k] sin (k+1) theta (N), sampled at each period's start from the measured phase,
-    clipped to [0, max_load] and commanded as the env's action is (``envs.cycle.play_schedule_reference``
+    clipped to [0, clip_load] (``clip_load`` <= max_load: the actuator's range, or a controller's
+    own lower ceiling) and commanded as the env's action is (``envs.cycle.play_schedule_reference``
     computes the same, operation for operation, through ``DamperSim.step``). Returns the step index at which a
     tip measure passed ``limit`` (divergence), or -1."""
     nh = cs.shape[0]
@@ -689,7 +690,7 @@ def _play_cycle(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n
         for k in range(1, nh):
             ck, sk = ck * c1 - sk * s1, sk * c1 + ck * s1
             load += cs[k] * ck + ss[k] * sk
-        load = min(max(load, 0.0), max_load)
+        load = min(max(load, 0.0), clip_load)
         out_cmds[i] = load
         if semi_active:
             a = 2.0 * load / max_load - 1.0
@@ -712,11 +713,11 @@ def _play_cycle(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n
 @numba.njit(cache=True)
 def _play_cycles(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, n_sub, states, pcmd, exc,
                  msq, M, K, wl, wr, f_c, statics, out, oidx, oscale, ooff, obs, diss, ivr, lay, brk,
-                 semi_active, f_cmd, p0, cs, ss, max_load, i_sin, i_cos, i_load, root_cols, limit,
+                 semi_active, f_cmd, p0, cs, ss, max_load, clip_load, i_sin, i_cos, i_load, root_cols, limit,
                  env_rows, n_steps, out_meas, out_roots, out_obs_load, out_cmds):
     """``_play_cycle`` for each env ``env_rows[r]`` of the batch (one model), through its own
     ``n_steps[r]`` control periods under its own schedule (``p0[e]``, ``cs[e]``, ``ss[e]``,
-    counted from ``f_cmd[e]``); the outputs are padded, (n_env, max steps, ...). Envs are
+    counted from ``f_cmd[e]``, clipped at ``clip_load[e]``); the outputs are padded, (n_env, max steps, ...). Envs are
     independent, so each runs its whole cycle before the next: the same operations, in the
     same order, as one ``_play_cycle`` per env. Returns the first env that diverged, or -1."""
     for r in range(env_rows.shape[0]):
@@ -725,7 +726,8 @@ def _play_cycles(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, 
         bad = _play_cycle(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean[e : e + 1], alpha, n_sub,
                           states[e : e + 1], pcmd[e : e + 1], exc[e : e + 1], msq[e : e + 1], M, K, wl, wr, f_c,
                           statics, out[e : e + 1], oidx, oscale, ooff, obs[e : e + 1], diss, ivr, lay, brk,
-                          semi_active, f_cmd[e], p0[e], cs[e], ss[e], max_load, i_sin, i_cos, i_load, root_cols,
+                          semi_active, f_cmd[e], p0[e], cs[e], ss[e], max_load, clip_load[e], i_sin, i_cos, i_load,
+                          root_cols,
                           limit, out_meas[e, :m], out_roots[e, :m], out_obs_load[e, :m], out_cmds[e, :m])
         if bad >= 0:
             return e
@@ -734,19 +736,27 @@ def _play_cycles(phi, G, rows, quads, kc, cc, mu, h, n, itl, itr, tmean, alpha, 
 
 def play_cycles(model: DamperModel, states, command, exc, n_sub: int, msq, tip_mean, mean_rate, statics, meas,
                 obs_map, obs, dissipative: bool, semi_active: bool, f_c, p0, cs, ss, max_load: float, i_load: int,
-                root_cols, env_rows, n_steps, out_meas, out_roots, out_obs_load, out_cmds) -> None:
+                root_cols, env_rows, n_steps, out_meas, out_roots, out_obs_load, out_cmds, clip_load=None) -> None:
     """``_play_cycle`` for the envs ``env_rows`` of a batch that share ``model``, each through its
     own ``n_steps`` control periods under its own schedule, in one compiled call. Per-env
     arguments are arrays over the whole batch: ``f_c`` (n_env,), ``p0`` (n_env,), ``cs`` and
     ``ss`` (n_env, harmonics); the outputs are padded to (n_env, max(n_steps), ...), each env's
     rows ``[:n_steps]`` filled. ``command`` (n_env,) is left at each env's last command.
-    Raises ``DivergenceError``."""
+    ``clip_load`` (n_env,): each env's ceiling of the commanded load, at most ``max_load``
+    (None: ``max_load`` for every env). Raises ``DivergenceError``."""
+    n_env = states.shape[0]
+    if clip_load is None:
+        clip_load = np.full(n_env, float(max_load))
+    else:
+        clip_load = np.ascontiguousarray(clip_load, float)
+        if clip_load.shape != (n_env,) or not np.all((clip_load >= 0.0) & (clip_load <= max_load)):
+            raise ValueError(f"clip_load must be {n_env} loads in [0, max_load={max_load}] N; got {clip_load!r:.120}")
     bad = _play_cycles(
         *_step_args(model, states, command, exc, n_sub, msq, tip_mean, mean_rate, statics, meas, obs_map, obs,
                     dissipative),
         bool(semi_active), np.ascontiguousarray(f_c, float), np.ascontiguousarray(p0, float),
         np.ascontiguousarray(cs, float), np.ascontiguousarray(ss, float),
-        float(max_load), int(MEAS.phase_sin), int(MEAS.phase_cos), int(i_load),
+        float(max_load), clip_load, int(MEAS.phase_sin), int(MEAS.phase_cos), int(i_load),
         np.ascontiguousarray(root_cols, np.int64), float(model.scenario.beam.length**2),
         np.ascontiguousarray(env_rows, np.int64), np.ascontiguousarray(n_steps, np.int64),
         out_meas, out_roots, out_obs_load, out_cmds,

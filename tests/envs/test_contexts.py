@@ -213,19 +213,22 @@ def no_gravity(monkeypatch):
 HISTORIES = ("tip_history", "radial_load_history", "friction_force_history", "load_command_history")
 
 
-def _scaled_episodes(lam, frequency, rng_seed, n, mean, harmonic, max_load=None):
+def _scaled_episodes(lam, frequency, rng_seed, n, mean, harmonic, max_load=None, ceiling=False):
     """Two episodes of ``n`` random schedules (mean load uniform in ``mean``, each harmonic term
     uniform in +-``harmonic``, N) at scale 1 and ``lam``: the excitation, every load and the
     centrifugal load (rotor_speed * sqrt(lam)) scaled by the scale, and the actuator's
-    ``max_load`` too when given. Each episode's ``HISTORIES``, concatenated."""
+    ``max_load`` too when given (``ceiling``: instead, the command's ceiling ``clip_load``, the
+    actuator's range left as it is). Each episode's ``HISTORIES``, concatenated."""
     om = NOMINAL["rotor_speed"]
     runs = []
     for s in (1.0, lam):
-        physics = None if max_load is None else {"actuator": {"max_load": max_load * s}}
+        physics = None if max_load is None or ceiling else {"actuator": {"max_load": max_load * s}}
         env = gym.make(damper_env.CYCLE_ENV_ID, excitation_frequency=frequency, physics=physics,
                        contexts={"excitation_amplitude": 120.0 * s, "rotor_speed": om * math.sqrt(s)})
         e = env.unwrapped
         env.reset(seed=0)
+        if ceiling:
+            e.batch.clip_load[:] = max_load * s
         rng = np.random.default_rng(rng_seed)
         hist = {k: [] for k in HISTORIES}
         for _ in range(n):
@@ -263,6 +266,18 @@ def test_homogeneity_holds_through_the_actuators_saturation_when_its_limit_scale
     p_max = ScenarioParams().actuator.max_load
     runs = _scaled_episodes(lam, 23.05, 8, 10, (15e3, 21e3), 8e3, max_load=p_max)
     assert np.mean(runs[1]["load_command_history"] >= p_max * lam * (1 - 1e-12)) > 0.05  # the clip acts
+    _assert_scaled_by(runs, lam)
+
+
+@pytest.mark.parametrize("lam", [0.5, 1 / 6])
+def test_homogeneity_holds_through_a_lower_ceiling_of_the_command(no_gravity, lam):
+    """The same with the actuator's range fixed and the command's ceiling (``CycleBatch.clip_load``,
+    which the level-adaptive table lowers) scaled instead: the ceiling is a controller's, and it
+    reproduces the scaled actuator limit's clipped waveform, so the response scales by lam."""
+    p_max = ScenarioParams().actuator.max_load
+    runs = _scaled_episodes(lam, 23.05, 8, 10, (15e3, 21e3), 8e3, max_load=p_max, ceiling=True)
+    assert np.mean(runs[1]["load_command_history"] >= p_max * lam * (1 - 1e-12)) > 0.05  # the ceiling acts
+    assert runs[1]["load_command_history"].max() <= p_max * lam * (1 + 1e-12)
     _assert_scaled_by(runs, lam)
 
 

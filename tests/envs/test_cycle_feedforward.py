@@ -20,9 +20,12 @@ from agents.schedule_oracle import LOOKUP_PATH, load_table
 from damper_env import CYCLE_ENV_ID
 from damper_env.envs import DamperCycleVectorEnv
 from damper_env.envs.feedforward import (
+    LEVEL_EVERY,
     LOOKUP_TABLE_PATH,
+    _nearest_crossing,
     clipped_schedule,
     feasible_schedule,
+    scaled_actions,
     schedule_waveform,
 )
 
@@ -95,8 +98,8 @@ def test_checker_is_clean_with_feedforward():
 
 
 @pytest.mark.parametrize("value, match", [
-    ("table", r"feedforward='table' must be None, one of \['lookup'\]"),
-    ([1, 2], r"must be None, one of \['lookup'\] or a non-empty dict"),
+    ("table", r"feedforward='table' must be None, one of \['lookup', 'adaptive_lookup'\]"),
+    ([1, 2], r"must be None, one of \['lookup', 'adaptive_lookup'\] or a non-empty dict"),
     ({}, r"non-empty dict"),
     ({-23.0: {"mean": 1e4}}, r"frequency -23.0 must be a positive finite number of Hz"),
     ({"x": {"mean": 1e4}}, r"frequency 'x' must be a positive finite number"),
@@ -175,3 +178,84 @@ def test_feasible_schedule_is_inside_the_range_and_a_fixed_point():
     assert feasible_schedule(r, p_max) == r
     with pytest.raises(ValueError, match="iterations=0 must be an int >= 1"):
         feasible_schedule(s, p_max, iterations=0)
+
+
+# ------------------------------------------------------------------ the level-adaptive table
+def _adaptive_gains(amplitude: float, freqs, cycles: int) -> np.ndarray:
+    """Each frequency's feedforward gain after ``cycles`` decisions of the zero residual at the
+    excitation level ``amplitude`` (N/m), from the evaluation's settled start."""
+    venv = DamperCycleVectorEnv(num_envs=len(freqs), max_episode_steps=None, feedforward="adaptive_lookup",
+                                contexts={"excitation_amplitude": amplitude})
+    venv.reset_many([0] * len(freqs), [{"excitation_frequency": f} for f in freqs])
+    b, rows = venv.batch, np.arange(len(freqs))
+    for _ in range(cycles):
+        b.play(b.agent_actions(np.zeros((len(freqs), b.n_act)), rows), rows)
+    return b.ff_gain.copy()
+
+
+@pytest.mark.parametrize("amplitude, level", [(120.0, 1.0), (60.0, 0.5), (30.0, 0.25)])
+def test_adaptive_table_finds_the_excitation_level(amplitude, level):
+    """Homogeneity is the oracle: at an excitation level lambda the response to the table times
+    lambda (the ceiling times lambda) is lambda times the nominal one, so the nominal calibration
+    gives the level back. Away from the frequencies where the estimate is known to fail (the
+    saturated entries at 23.0-23.2 Hz and a slow drift at 24.0 and 24.75 Hz: the README), the
+    gain settles within 2 % of lambda (gravity on: homogeneity holds to about 1e-3)."""
+    g = _adaptive_gains(amplitude, [22.5, 23.45, 23.62, 24.4], 7 * LEVEL_EVERY)
+    np.testing.assert_allclose(g, level, rtol=0.02)
+
+
+def test_adaptive_table_starts_as_the_nominal_table_and_lowers_the_ceiling():
+    """Before its first estimate the adaptive table plays the nominal table bit for bit; after it,
+    the commanded load never exceeds the gain's share of the actuator's range."""
+    kw = dict(excitation_frequency=23.45, contexts={"excitation_amplitude": 60.0})
+    plain, adaptive = gym.make(CYCLE_ENV_ID, feedforward="lookup", **kw), gym.make(
+        CYCLE_ENV_ID, feedforward="adaptive_lookup", **kw)
+    plain.reset(seed=1)
+    adaptive.reset(seed=1)
+    zero = np.zeros(plain.action_space.shape, np.float32)
+    for k in range(1, LEVEL_EVERY):  # the reset's cycle is the first of LEVEL_EVERY
+        o1, *_ = plain.step(zero)
+        o2, *_, i2 = adaptive.step(zero)
+        np.testing.assert_array_equal(o1, o2)
+        assert (i2["feedforward_gain"] == 1.0) == (k < LEVEL_EVERY - 1)
+    p_max = adaptive.unwrapped.batch.sim.max_load
+    for _ in range(3 * LEVEL_EVERY):
+        gain = adaptive.unwrapped.batch.ff_gain[0]  # the gain this cycle plays (info has the next one)
+        *_, info = adaptive.step(zero)
+    assert 0.4 < gain < 0.6
+    assert info["load_command_history"].max() <= gain * p_max * (1 + 1e-12)
+
+
+def test_scaled_actions_scale_every_load():
+    """The action of a schedule with every load times g: the mean through a = 2 P / max_load - 1."""
+    a = np.array([[0.2, 0.1, -0.3, 0.05, 0.0]])
+    g = np.array([0.5])
+    out = scaled_actions(a, g)
+    assert out[0, 0] == pytest.approx(0.5 * 1.2 - 1.0)  # P = 0.6 max_load -> 0.3 max_load
+    np.testing.assert_allclose(out[0, 1:], 0.5 * a[0, 1:])
+
+
+def test_nearest_crossing_picks_the_branch_nearest_the_reference():
+    """A curve that falls, rises and falls again crosses a level three times: the crossing nearest
+    the reference is taken; a level above or below every value takes the matching end."""
+    x = np.array([0.0, 1.0, 2.0, 3.0])
+    y = np.array([3.0, 1.0, 2.0, 0.0])
+    assert _nearest_crossing(x, y, 1.5, 0.0) == pytest.approx(0.75)
+    assert _nearest_crossing(x, y, 1.5, 1.6) == pytest.approx(1.5)
+    assert _nearest_crossing(x, y, 1.5, 3.0) == pytest.approx(2.25)
+    assert _nearest_crossing(x, y, 5.0, 2.0) == 0.0
+    assert _nearest_crossing(x, y, -1.0, 0.0) == 3.0
+
+
+def test_adaptive_table_refuses_level_normalized():
+    with pytest.raises(ValueError, match="level_normalized"):
+        gym.make(CYCLE_ENV_ID, feedforward="adaptive_lookup", level_normalized=True)
+
+
+def test_play_cycles_refuses_a_ceiling_above_the_actuator_range():
+    env = gym.make(CYCLE_ENV_ID)
+    env.reset(seed=0)
+    b = env.unwrapped.batch
+    b.clip_load[:] = 2.0 * b.sim.max_load
+    with pytest.raises(ValueError, match="clip_load"):
+        env.step(np.zeros(env.action_space.shape, np.float32))

@@ -375,7 +375,7 @@ def test_compiled_cycle_equals_the_step_by_step_reference(kwargs, monkeypatch):
     over random decisions, the physics (histories, forces, energies) bit for bit and the
     features, mean squares, rewards and observations within 1e-12 relative (the compiled sums
     run in sample order). With ``level_normalized`` the next loads scale with the measured
-    level, so the physics too may move at rounding level there."""
+    level, so the physics too may move at rounding level there (1e-10 relative)."""
     from damper_env.envs.cycle_batch import CycleBatch
 
     def rollout(play):
@@ -392,6 +392,10 @@ def test_compiled_cycle_equals_the_step_by_step_reference(kwargs, monkeypatch):
     fast = rollout(CycleBatch.play)
     slow = rollout(CycleBatch.play_reference)
     exact_physics = not kwargs.get("level_normalized")
+    # level_normalized: the loads follow a level computed in two summation orders, and the
+    # difference grows through the stick-slip steps (3.6e-12 of the material dissipation on an
+    # AMD EPYC, within 1e-12 on the Intel Xeon that recorded the goldens); still rounding level
+    tol = 1e-12 if exact_physics else 1e-10
 
     def same(a, b, key):
         a, b = np.asarray(a, float), np.asarray(b, float)
@@ -399,11 +403,11 @@ def test_compiled_cycle_equals_the_step_by_step_reference(kwargs, monkeypatch):
             np.testing.assert_array_equal(a, b, err_msg=f"info[{key!r}]")
         else:
             scale = max(float(np.max(np.abs(b))), 1e-300)
-            assert float(np.max(np.abs(a - b))) <= 1e-12 * scale, f"info[{key!r}]"
+            assert float(np.max(np.abs(a - b))) <= tol * scale, f"info[{key!r}]"
 
     for (o1, r1, i1), (o2, r2, i2) in zip(fast, slow):
         np.testing.assert_allclose(o1, o2, rtol=1e-6, atol=1e-6 * float(np.max(np.abs(o2))))
-        assert r1 == pytest.approx(r2, rel=1e-12, abs=1e-300)
+        assert r1 == pytest.approx(r2, rel=tol, abs=1e-300)
         assert i1.keys() == i2.keys()
         for k in i1:
             if isinstance(i1[k], dict):
