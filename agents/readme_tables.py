@@ -486,6 +486,9 @@ def learning_pilots() -> str:
              "rplmaxslow_residual_nominal": "the same with reward_blades=\"max\", the actor's learning rate ÷ 10",
              "crossq_nominal": "CrossQ (sb3-contrib) in place of SAC, nominal point",
              "tqc_nominal": "TQC (sb3-contrib) in place of SAC, nominal point",
+             "rplmax_residual_envelope": "residual on the table, started at it, critic first, reward_blades=\"max\", "
+                                         "across the envelope (asymmetric critic)",
+             "rplmax_adaptive_envelope": "the same on the level-adaptive table (\"the table alone\": that table)",
              "maxlong_nominal": "reward_blades=\"max\", twice as long, learning rate decaying linearly to 0, "
                                 "nominal point",
              "peakmax_nominal": "reward_blades=\"max\", 9 episodes in 10 in the resonance window, nominal point",

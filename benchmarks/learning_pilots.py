@@ -30,6 +30,11 @@ the commands); its name says which:
 * ``crossq_nominal_seed*``: CrossQ (sb3-contrib, ``agents/hyperparams/crossq.yml``) in place of
   SAC on the nominal-only variant: no target networks, batch renormalisation in the critic,
   the actor every third step (issue 20's and issue 23's candidate);
+* ``rplmax_residual_envelope_seed*`` and ``rplmax_adaptive_envelope_seed*``: the default run
+  (across the envelope, the asymmetric critic) with the ``rplmax_residual`` policy and reward
+  (``ResidualMlpPolicy``, ``reward_blades="max"``, target entropy -20), on the nominal table
+  (``feedforward="lookup"``) or on the level-adaptive table (``feedforward="adaptive_lookup"``);
+  "the table alone" is then that table (its zero residual);
 * ``tqc_nominal_seed*``: TQC (sb3-contrib, ``agents/hyperparams/tqc.yml``) in place of SAC on
   the nominal-only variant: distributional critics whose target drops the top quantiles
   (issue 23's other candidate).
@@ -81,6 +86,12 @@ def _plain_dir(cfg: dict) -> Path:
     return ROOT / "docs" / "results" / kind / f"sac_seed{cfg['seed']}"
 
 
+def _table_column(cfg: dict) -> str:
+    """The column of ``results_lookup_contexts.json`` that is the run's table alone: the level-adaptive
+    table for a residual on it, else the nominal table."""
+    return "adaptive_table" if cfg["env_kwargs"].get("feedforward") == "adaptive_lookup" else "nominal_table"
+
+
 def _context_peak(args) -> tuple[str, int, float]:
     from agents.evaluation import EvalSettings
     from agents.evaluation.contexts import CONTEXT_GRID, context_frequency_grid
@@ -126,7 +137,7 @@ def _returns(path: str) -> tuple[str, dict]:
 
     zero = ConstantPolicy(np.zeros(venv(plain).action_space.shape[0]))
     return path, {"passive": passive_eval_return(env_id, plain, venv(plain), 8),
-                  "table": mean_return(zero, {**plain, "feedforward": "lookup"}),
+                  "table": mean_return(zero, {**plain, "feedforward": kw.get("feedforward") or "lookup"}),
                   "model": mean_return(training.algo_class(cfg["algo"]).load(path, device="cpu"), kw),
                   "plain_run": mean_return(SAC.load(str(_plain_dir(cfg) / "model.zip"), device="cpu"), plain)}
 
@@ -175,7 +186,7 @@ def main(argv=None) -> dict:
                 same_seed = {x["name"]: x for x in e["rows"]}[f"sac_seed{cfg['seed']}"]
                 rows.append({"context": cx, "split": split, "band_peak_m": peak,
                              "vs_passive_optimum_pct": 100.0 * (peak / e["passive_optimum_band_peak_m"] - 1.0),
-                             "table_alone_pct": context_entry(lookup, cx)["nominal_table"]["vs_passive_optimum_pct"],
+                             "table_alone_pct": context_entry(lookup, cx)[_table_column(cfg)]["vs_passive_optimum_pct"],
                              "default_same_seed_pct": same_seed["vs_passive_optimum_pct"]})
             r["contexts"] = rows
             interp = [x for x in rows if x["split"] == "interpolation"]
