@@ -90,6 +90,7 @@ HBM = "benchmarks/results_hbm.json"
 SCREENED = "docs/results/screened/summary.json"
 LOOKUP = "benchmarks/results_lookup_table.json"
 LOOKUP_CONTEXTS = "benchmarks/results_lookup_contexts.json"
+GAIN_ORACLE = "benchmarks/results_gain_oracle.json"
 CONTEXT_ORACLE = "benchmarks/results_context_oracle.json"
 SCREEN = "benchmarks/results_evaluate_screen.json"
 ENVELOPE = "docs/results/envelope/summary.json"
@@ -437,22 +438,27 @@ def lookup_table() -> str:
 
 def lookup_contexts() -> str:
     d = load(LOOKUP_CONTEXTS)
+    gains = {json.dumps(e["context"], sort_keys=True): e for e in load(GAIN_ORACLE)["contexts"]}
+    entries = [{**e, "gain_oracle": gains[json.dumps(e["context"], sort_keys=True)]} for e in d["contexts"]]
     cols = ("nominal_table", "scaled_table", "feasible_scaled_table", "limit_scaled_table", "adaptive_table")
     rows = []
-    for e in d["contexts"]:
-        c = e["context"]
+    for e in entries:
+        c, g = e["context"], e["gain_oracle"]
         rows.append([e["split"], f"{c['excitation_amplitude']:g} N/m, μ {c['friction_coefficient']:g}, "
                      f"k {c['contact_stiffness'] / 1e8:g}e8", *(pct(e[k]["vs_passive_optimum_pct"]) for k in cols),
+                     f"{pct(g['vs_passive_optimum_pct'])} (g {num(g['best_gain'], 2)})",
                      num(e["load_gain"], 2), pct(e["sac_iqm_vs_passive_optimum_pct"]),
                      pct(e["synchronous_modulation_vs_passive_optimum_pct"])])
-    inter = [e for e in d["contexts"] if e["split"] == "interpolation"]
+    inter = [e for e in entries if e["split"] == "interpolation"]
     mean = lambda key: sum(key(e) for e in inter) / len(inter)  # noqa: E731
-    rows.append(["interpolation mean", "", *(pct(mean(lambda e, k=k: e[k]["vs_passive_optimum_pct"])) for k in cols),
+    rows.append(["interpolation mean", "", *(pct(mean(lambda e, k=k: e[k]["vs_passive_optimum_pct"]))
+                                             for k in (*cols, "gain_oracle")),
                  "", pct(mean(lambda e: e["sac_iqm_vs_passive_optimum_pct"])),
                  pct(mean(lambda e: e["synchronous_modulation_vs_passive_optimum_pct"]))])
     return table(["split", "context", "nominal table", "scaled table", "feasible table, scaled",
                   "scaled table, actuator limit scaled too (diagnostic)",
-                  "level-adaptive table (blind: estimates the level from the response)", "its load gain",
+                  "level-adaptive table (blind: estimates the level from the response)",
+                  "best fixed gain on the table and its ceiling (oracle)", "its load gain",
                   "SAC default, IQM",
                   "synchronous law, nominal tuning"], rows)
 

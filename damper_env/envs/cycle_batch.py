@@ -29,7 +29,14 @@ from .cycle import (
     play_schedule_reference,
     sample_rows,
 )
-from .feedforward import LEVEL_AVERAGE, LEVEL_EVERY, LevelAdaptiveTable, feedforward_table, scaled_actions
+from .feedforward import (
+    LEVEL_AVERAGE,
+    LEVEL_EVERY,
+    LevelAdaptiveTable,
+    feedforward_table,
+    gain_for_action,
+    scaled_actions,
+)
 from .sim import OBS_FREQUENCY, OBS_LOAD, DamperSim, obs_space
 
 __all__ = ["CycleBatch", "cycle_obs_space", "CONTROL_PERIOD", "LEVEL_FLOOR", "LEVEL_CEILING", "LEVEL_TIP_BOUND",
@@ -138,6 +145,9 @@ class CycleBatch:
         #: the level-adaptive table's state: each env's gain, its last LEVEL_AVERAGE 1x amplitudes
         #: (m) and its ceiling of the commanded load (N; max_load unless the table lowers it)
         self.adaptive = isinstance(self.feedforward, LevelAdaptiveTable)
+        self.learned_gain = self.adaptive and self.feedforward.learned
+        #: the agent's action size: the schedule's n_act, or 1 (the gain) with feedforward="gain_lookup"
+        self.n_agent = 1 if self.learned_gain else self.n_act
         if self.adaptive and level_normalized:
             raise ValueError("feedforward='adaptive_lookup' scales the loads by its own level estimate; it takes "
                              "level_normalized=False (got True)")
@@ -165,8 +175,8 @@ class CycleBatch:
         self.cycle[i] = 0
         self.prev[i] = self.passive_action(i)
         self.gain[i] = 1.0  # the reset's cycle plays the passive load as it is
-        self.ff_gain[i] = 1.0
-        self.ff_level[i] = 1.0
+        self.ff_gain[i] = self.feedforward.initial_gain if self.adaptive else 1.0
+        self.ff_level[i] = self.ff_gain[i]
         self.clip_load[i] = self.sim.max_load
         self.carry[i, 1] = sample_rows(sim.meas[i : i + 1], sim.states[i : i + 1, self.root_cols], self.coef)[0]
         self.n_carry[i] = 1
@@ -181,12 +191,16 @@ class CycleBatch:
         return a
 
     def agent_actions(self, a: np.ndarray, rows: np.ndarray) -> np.ndarray:
-        """The actions that the agent's actions ``a`` (len(rows), n_act, already clipped to [-1, 1])
+        """The actions that the agent's actions ``a`` (len(rows), n_agent, already clipped to [-1, 1])
         play: ``a`` itself, or with a ``feedforward`` table, the table's action at each env's
-        frequency plus ``a``, clipped (``damper_env.envs.feedforward``)."""
+        frequency plus ``a``, clipped (``damper_env.envs.feedforward``); with ``"gain_lookup"`` the
+        table's action scaled by the gain that ``a`` sets."""
         if self.feedforward is None:
             return a
         ff = self.feedforward(self.frequency[rows])
+        if self.learned_gain:  # the agent's one number is the gain; nothing is added
+            self.ff_gain[rows] = gain_for_action(a[:, 0])
+            a = np.zeros_like(ff)
         if self.adaptive:
             ff = scaled_actions(ff, self.ff_gain[rows])
             self.clip_load[rows] = self.ff_gain[rows] * self.sim.max_load
@@ -240,7 +254,7 @@ class CycleBatch:
         self.prev[rows] = a
         self._observe(rows)
         self._buf = (meas, samples, cmds)
-        if self.adaptive:
+        if self.adaptive and not self.learned_gain:
             self._adapt(rows)
 
     def _adapt(self, rows: np.ndarray) -> None:

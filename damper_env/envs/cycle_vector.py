@@ -61,7 +61,7 @@ class DamperCycleVectorEnv(BatchedVectorEnv):
                                 feedforward, reward_blades)
         self.sim = self.batch.sim
         self.harmonics = harmonics
-        self._setup(*checked, spaces.Box(-1.0, 1.0, shape=(self.batch.n_act,), dtype=np.float32), self.batch.space)
+        self._setup(*checked, spaces.Box(-1.0, 1.0, shape=(self.batch.n_agent,), dtype=np.float32), self.batch.space)
         self._all = np.arange(self.num_envs)
 
     # ------------------------------------------------------------------- resets
@@ -105,7 +105,7 @@ class DamperCycleVectorEnv(BatchedVectorEnv):
 
     # -------------------------------------------------------------------- steps
     def _actions(self, actions) -> np.ndarray:
-        n, k = self.num_envs, self.batch.n_act
+        n, k = self.num_envs, self.batch.n_agent
         a = action_array(actions, n * k, ((n, k),), f"a finite real int/float array of shape ({n}, {k}); clipped to [-1, 1]")
         return a.reshape(n, k)
 

@@ -15,6 +15,8 @@ evaluation grid (``python -m agents.schedule_oracle --lookup``), the table that 
 ``feedforward="adaptive_lookup"`` plays the same table scaled to the response level
 (``LevelAdaptiveTable``): every ``LEVEL_EVERY`` cycles the env estimates the excitation level
 from the blades' 1x response and scales the table's loads, and the actuator's ceiling, by it.
+``feedforward="gain_lookup"`` lets the agent set that gain instead: its action is the one
+number ``gain_for_action`` maps to g, and each decision plays the table times g.
 """
 
 from __future__ import annotations
@@ -27,14 +29,17 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["LOOKUP_TABLE_PATH", "LEVEL_CALIBRATION_PATH", "LevelAdaptiveTable", "FEEDFORWARD_NAMES", "FeedforwardTable", "load_schedule_table", "schedule_table",
-           "feedforward_table", "scaled_actions", "load_level_calibration", "schedule_waveform", "clipped_schedule", "feasible_schedule"]
+           "feedforward_table", "fixed_gain_table", "gain_for_action", "scaled_actions", "load_level_calibration", "schedule_waveform", "clipped_schedule", "feasible_schedule"]
 
 #: the nominal lookup table (its rows: frequency_hz, schedule_N), written by agents.schedule_oracle --lookup
 LOOKUP_TABLE_PATH = Path(__file__).with_name("data") / "lookup_schedules.json"
 #: the level calibration of the nominal table, written by ``python -m agents.level_calibration``
 LEVEL_CALIBRATION_PATH = Path(__file__).with_name("data") / "lookup_level_calibration.json"
 #: the named tables that ``feedforward`` accepts (``adaptive_lookup``: the same table, level-adaptive)
-FEEDFORWARD_NAMES = {"lookup": LOOKUP_TABLE_PATH, "adaptive_lookup": LOOKUP_TABLE_PATH}
+FEEDFORWARD_NAMES = {"lookup": LOOKUP_TABLE_PATH, "adaptive_lookup": LOOKUP_TABLE_PATH, "gain_lookup": LOOKUP_TABLE_PATH}
+#: ``feedforward="gain_lookup"``: the agent's action is one number a in [-1, 1], the table's gain
+#: g = GAIN_ACTION_MIN ** ((1 - a) / 2), log-uniform over [GAIN_ACTION_MIN, 1]
+GAIN_ACTION_MIN = 0.1
 #: the level-adaptive table: its gain is re-estimated every LEVEL_EVERY cycles from the mean
 #: 1x amplitude of the last LEVEL_AVERAGE cycles, and kept in [LEVEL_GAIN_MIN, LEVEL_GAIN_MAX]
 LEVEL_EVERY = 8
@@ -57,7 +62,9 @@ class FeedforwardTable:
     actions: np.ndarray
 
     def __call__(self, frequency) -> np.ndarray:
-        """The actions at the nearest table frequency of each of ``frequency`` (Hz; the lower one at a tie)."""
+        """The actions at the nearest table frequency of each of ``frequency`` (Hz; the lower one at an
+        exact tie; a frequency on a midpoint such as 23.1 Hz between 23.05 and 23.15 is no exact tie
+        in float64, and takes the upper entry there)."""
         f = np.atleast_1d(np.asarray(frequency, float))
         return self.actions[np.abs(f[:, None] - self.frequencies[None, :]).argmin(axis=1)]
 
@@ -125,6 +132,16 @@ class LevelAdaptiveTable(FeedforwardTable):
     cal_frequencies: np.ndarray = None
     ratios: np.ndarray = None
     amplitude: np.ndarray = None
+    #: a gain held from the reset's first decision instead of the estimate (``fixed_gain_table``:
+    #: the best such gain per context is the oracle of what level adaptation can buy)
+    fixed_gain: float | None = None
+    #: the agent sets the gain (``feedforward="gain_lookup"``): no estimate
+    learned: bool = False
+
+    @property
+    def initial_gain(self) -> float:
+        """The gain of the first decisions after a reset (1: the nominal table)."""
+        return 1.0 if self.fixed_gain is None else self.fixed_gain
 
     def level(self, frequency, amplitude, gain, previous=1.0) -> np.ndarray:
         """The excitation level lambda (relative to the nominal) that explains the 1x amplitude
@@ -155,6 +172,9 @@ class LevelAdaptiveTable(FeedforwardTable):
     def next_gain(self, frequency, amplitude, gain, previous=1.0) -> tuple[np.ndarray, np.ndarray]:
         """(the level estimate, the gain for the next cycles: the level clipped to
         [LEVEL_GAIN_MIN, LEVEL_GAIN_MAX])."""
+        if self.fixed_gain is not None:
+            g = np.full(np.size(frequency), self.fixed_gain)
+            return g, g
         lam = self.level(frequency, amplitude, gain, previous)
         return lam, np.clip(lam, LEVEL_GAIN_MIN, LEVEL_GAIN_MAX)
 
@@ -190,12 +210,19 @@ def _nearest_crossing(x: np.ndarray, y: np.ndarray, target: float, ref: float) -
     return float(best)
 
 
+def gain_for_action(a) -> np.ndarray:
+    """The table's gain for the ``gain_lookup`` action ``a`` in [-1, 1]: GAIN_ACTION_MIN ** ((1 - a) / 2)."""
+    return GAIN_ACTION_MIN ** ((1.0 - np.asarray(a, float)) / 2.0)
+
+
 def scaled_actions(actions: np.ndarray, gain: np.ndarray) -> np.ndarray:
     """The actions whose schedules are those of ``actions`` with every load times ``gain`` (the
-    action maps the mean load affinely, a = 2 P / max_load - 1, and the harmonics linearly)."""
+    action maps the mean load affinely, a = 2 P / max_load - 1, and the harmonics linearly). A gain
+    of exactly 1 returns the actions bit for bit (g (a + 1) - 1 may round a's last bit, and at
+    some frequencies the friction contacts' steady state is that sensitive to the load)."""
     out = np.array(actions, float)
     g = np.asarray(gain, float)
-    out[:, 0] = g * (out[:, 0] + 1.0) - 1.0
+    out[:, 0] = np.where(g == 1.0, out[:, 0], g * (out[:, 0] + 1.0) - 1.0)
     out[:, 1:] *= g[:, None]
     return out
 
@@ -207,21 +234,37 @@ def load_level_calibration(path=LEVEL_CALIBRATION_PATH) -> dict:
             "amplitude_m": np.array(data["amplitude_m"], float)}
 
 
+def fixed_gain_table(gain: float, harmonics: int, action_for_schedule) -> LevelAdaptiveTable:
+    """The nominal table with every load and the command's ceiling times ``gain`` from the first
+    decision on, never re-estimated (a ``feedforward`` value for the per-cycle env)."""
+    if isinstance(gain, bool) or not isinstance(gain, (int, float)) or not (LEVEL_GAIN_MIN <= gain <= LEVEL_GAIN_MAX):
+        raise ValueError(f"gain={gain!r} must be a number in [{LEVEL_GAIN_MIN}, {LEVEL_GAIN_MAX}]")
+    base = feedforward_table("adaptive_lookup", harmonics, action_for_schedule)
+    return LevelAdaptiveTable(base.frequencies, base.actions, base.cal_frequencies, base.ratios, base.amplitude,
+                              float(gain))
+
+
 def feedforward_table(value, harmonics: int, action_for_schedule) -> FeedforwardTable | None:
-    """``feedforward`` checked: None, a name of ``FEEDFORWARD_NAMES`` or a dict {frequency Hz:
-    schedule}; the table's actions through ``action_for_schedule(mean, cos, sin)``, clipped to [-1, 1].
+    """``feedforward`` checked: None, a name of ``FEEDFORWARD_NAMES``, a dict {frequency Hz:
+    schedule} or a ``FeedforwardTable`` already built for the env's harmonics (returned as it
+    is); the table's actions through ``action_for_schedule(mean, cos, sin)``, clipped to [-1, 1].
     ``"adaptive_lookup"`` gives a ``LevelAdaptiveTable`` with its calibration."""
     if value is None:
         return None
+    if isinstance(value, FeedforwardTable):
+        if value.actions.ndim != 2 or value.actions.shape[1] != 1 + 2 * harmonics:
+            raise ValueError(f"feedforward table has actions of shape {value.actions.shape}; the env's harmonics="
+                             f"{harmonics} need {1 + 2 * harmonics} per frequency")
+        return value
     if isinstance(value, str):
         if value not in FEEDFORWARD_NAMES:
             raise ValueError(f"feedforward={value!r} must be None, one of {list(FEEDFORWARD_NAMES)} or a dict "
                              "{frequency Hz: {'mean': N, 'cos': [...], 'sin': [...]}}")
-        if value == "adaptive_lookup":
+        if value in ("adaptive_lookup", "gain_lookup"):
             base = feedforward_table("lookup", harmonics, action_for_schedule)
             cal = load_level_calibration()
             return LevelAdaptiveTable(base.frequencies, base.actions, cal["frequencies_hz"], cal["ratios"],
-                                      cal["amplitude_m"])
+                                      cal["amplitude_m"], learned=value == "gain_lookup")
         value = load_schedule_table(FEEDFORWARD_NAMES[value])
     if not isinstance(value, dict) or not value:
         raise ValueError(f"feedforward={value!r:.80} must be None, one of {list(FEEDFORWARD_NAMES)} or a non-empty "

@@ -263,8 +263,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
                                 self.level_normalized, feedforward, self.reward_blades)
         self.sim = self.batch.sim
         self.frequency_band = self.cfg.frequency_band
-        n_act = 1 + 2 * self.harmonics
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(n_act,), dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(self.batch.n_agent,), dtype=np.float32)
         self.observation_space = self.batch.space
         self._i_load, self._i_freq = self.batch.i_load, self.batch.i_freq
         self._renderer = None

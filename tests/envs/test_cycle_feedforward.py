@@ -98,8 +98,8 @@ def test_checker_is_clean_with_feedforward():
 
 
 @pytest.mark.parametrize("value, match", [
-    ("table", r"feedforward='table' must be None, one of \['lookup', 'adaptive_lookup'\]"),
-    ([1, 2], r"must be None, one of \['lookup', 'adaptive_lookup'\] or a non-empty dict"),
+    ("table", r"feedforward='table' must be None, one of \['lookup', 'adaptive_lookup', 'gain_lookup'\]"),
+    ([1, 2], r"must be None, one of \['lookup', 'adaptive_lookup', 'gain_lookup'\] or a non-empty dict"),
     ({}, r"non-empty dict"),
     ({-23.0: {"mean": 1e4}}, r"frequency -23.0 must be a positive finite number of Hz"),
     ({"x": {"mean": 1e4}}, r"frequency 'x' must be a positive finite number"),
@@ -259,3 +259,38 @@ def test_play_cycles_refuses_a_ceiling_above_the_actuator_range():
     b.clip_load[:] = 2.0 * b.sim.max_load
     with pytest.raises(ValueError, match="clip_load"):
         env.step(np.zeros(env.action_space.shape, np.float32))
+
+
+def test_gain_lookup_action_is_the_tables_gain():
+    """``feedforward="gain_lookup"``: a one-number action; a = 1 plays the nominal table bit for bit,
+    a = -1 the table times GAIN_ACTION_MIN with the command's ceiling lowered as much."""
+    from damper_env.envs.feedforward import GAIN_ACTION_MIN, gain_for_action
+
+    assert gain_for_action(1.0) == 1.0 and gain_for_action(-1.0) == pytest.approx(GAIN_ACTION_MIN)
+    assert gain_for_action(0.0) == pytest.approx(math.sqrt(GAIN_ACTION_MIN))
+    kw = dict(excitation_frequency=23.45)
+    plain, gain = gym.make(CYCLE_ENV_ID, feedforward="lookup", **kw), gym.make(CYCLE_ENV_ID, feedforward="gain_lookup", **kw)
+    assert gain.action_space.shape == (1,)
+    plain.reset(seed=2)
+    gain.reset(seed=2)
+    for _ in range(3):
+        o1, r1, *_ = plain.step(np.zeros(plain.action_space.shape, np.float32))
+        o2, r2, *_, info = gain.step(np.ones(1, np.float32))
+        np.testing.assert_array_equal(o1, o2)
+        assert r1 == r2 and info["feedforward_gain"] == 1.0
+    *_, info = gain.step(-np.ones(1, np.float32))
+    p_max = gain.unwrapped.batch.sim.max_load
+    assert info["load_command_history"].max() <= GAIN_ACTION_MIN * p_max * (1 + 1e-12)
+
+
+def test_checker_is_clean_with_gain_lookup():
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check
+
+    env = gym.make(CYCLE_ENV_ID, feedforward="gain_lookup", contexts="envelope")
+    check_env(env.unwrapped, skip_render_check=True)
+    sb3_check(env.unwrapped, warn=True)
+    venv = DamperCycleVectorEnv(num_envs=3, feedforward="gain_lookup")
+    venv.reset(seed=0)
+    _, r, *_ = venv.step(np.zeros((3, 1), np.float32))
+    assert r.shape == (3,)
