@@ -495,6 +495,8 @@ def learning_pilots() -> str:
              "rplmax_residual_envelope": "residual on the table, started at it, critic first, reward_blades=\"max\", "
                                          "across the envelope (asymmetric critic)",
              "rplmax_adaptive_envelope": "the same on the level-adaptive table (\"the table alone\": that table)",
+             "gain_envelope": "the action is the table's gain (feedforward=\"gain_lookup\"), across the envelope "
+                              "(the default's configuration otherwise)",
              "maxlong_nominal": "reward_blades=\"max\", twice as long, learning rate decaying linearly to 0, "
                                 "nominal point",
              "peakmax_nominal": "reward_blades=\"max\", 9 episodes in 10 in the resonance window, nominal point",

@@ -35,6 +35,9 @@ the commands); its name says which:
   (``ResidualMlpPolicy``, ``reward_blades="max"``, target entropy -20), on the nominal table
   (``feedforward="lookup"``) or on the level-adaptive table (``feedforward="adaptive_lookup"``);
   "the table alone" is then that table (its zero residual);
+* ``gain_envelope_seed*``: the default run with ``feedforward="gain_lookup"``: the agent's
+  action is one number, the gain on the nominal table and its ceiling (the table alone is its
+  action 1);
 * ``tqc_nominal_seed*``: TQC (sb3-contrib, ``agents/hyperparams/tqc.yml``) in place of SAC on
   the nominal-only variant: distributional critics whose target drops the top quantiles
   (issue 23's other candidate).
@@ -137,7 +140,8 @@ def _returns(path: str) -> tuple[str, dict]:
 
     zero = ConstantPolicy(np.zeros(venv(plain).action_space.shape[0]))
     return path, {"passive": passive_eval_return(env_id, plain, venv(plain), 8),
-                  "table": mean_return(zero, {**plain, "feedforward": kw.get("feedforward") or "lookup"}),
+                  "table": mean_return(zero, {**plain, "feedforward": "adaptive_lookup" if _table_column(cfg) ==
+                                              "adaptive_table" else "lookup"}),
                   "model": mean_return(training.algo_class(cfg["algo"]).load(path, device="cpu"), kw),
                   "plain_run": mean_return(SAC.load(str(_plain_dir(cfg) / "model.zip"), device="cpu"), plain)}
 
