@@ -497,6 +497,7 @@ def learning_pilots() -> str:
              "rplmax_adaptive_envelope": "the same on the level-adaptive table (\"the table alone\": that table)",
              "gain_envelope": "the action is the table's gain (feedforward=\"gain_lookup\"), across the envelope "
                               "(the default's configuration otherwise)",
+             "gaineffort_envelope": "the same with effort_weight=1 (a cost on the change of the played action)",
              "maxlong_nominal": "reward_blades=\"max\", twice as long, learning rate decaying linearly to 0, "
                                 "nominal point",
              "peakmax_nominal": "reward_blades=\"max\", 9 episodes in 10 in the resonance window, nominal point",

@@ -37,7 +37,8 @@ the commands); its name says which:
   "the table alone" is then that table (its zero residual);
 * ``gain_envelope_seed*``: the default run with ``feedforward="gain_lookup"``: the agent's
   action is one number, the gain on the nominal table and its ceiling (the table alone is its
-  action 1);
+  action 1); ``gaineffort_envelope_seed*``: the same with ``effort_weight=1``, a cost on the
+  change of the played action from cycle to cycle;
 * ``tqc_nominal_seed*``: TQC (sb3-contrib, ``agents/hyperparams/tqc.yml``) in place of SAC on
   the nominal-only variant: distributional critics whose target drops the top quantiles
   (issue 23's other candidate).
