@@ -6,7 +6,8 @@ At each context of ``agents.evaluation.contexts.CONTEXT_GRID``, on its 20 freque
 3 s protocol, the nominal table (``damper_env/envs/data/lookup_schedules.json``) is played with
 every load and the command's ceiling times a gain g held from the first decision
 (``damper_env.envs.feedforward.fixed_gain_table``), for g on a grid of 0.15-1 and then a
-golden-section refinement around the grid's best. The best g per context is an oracle: it is
+golden-section refinement around the grid's best; and, from the same runs, a gain per frequency
+(at each frequency the best of the gains tried there). The best g per context is an oracle: it is
 chosen on the evaluation grid with the context known. It bounds what any controller that only
 re-scales the table can reach there: the level-adaptive table (``feedforward="adaptive_lookup"``,
 which estimates g from the response) and a learned gain alike. Figures against each context's
@@ -32,7 +33,7 @@ GRID = (0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
 REFINE = 4  # golden-section steps between the grid's neighbours of its best gain
 
 
-def _band_peak(ctx: dict, gain: float) -> float:
+def _response(ctx: dict, gain: float) -> np.ndarray:
     from agents.evaluation import EvalSettings
     from agents.evaluation.contexts import context_frequency_grid
     from agents.evaluation.rollouts import evaluate_cycle_policy
@@ -44,11 +45,13 @@ def _band_peak(ctx: dict, gain: float) -> float:
     table = fixed_gain_table(gain, env.batch.harmonics, env.batch.action_for_schedule)
     f, b = context_frequency_grid()
     zero = ConstantPolicy(np.zeros(env.action_space.shape))
-    return evaluate_cycle_policy(zero, f, b, EvalSettings(), {"contexts": ctx, "feedforward": table}).band_peak
+    fr = evaluate_cycle_policy(zero, f, b, EvalSettings(), {"contexts": ctx, "feedforward": table})
+    return np.asarray(fr.tip_amplitude, float)  # every frequency of the grid is in the band
 
 
 def _search(ctx: dict) -> dict:
-    peaks = {g: _band_peak(ctx, g) for g in GRID}
+    tips = {g: _response(ctx, g) for g in GRID}
+    peaks = {g: float(t.max()) for g, t in tips.items()}
     k = GRID.index(min(peaks, key=peaks.get))
     lo, hi = GRID[max(k - 1, 0)], GRID[min(k + 1, len(GRID) - 1)]
     phi = (math.sqrt(5.0) - 1.0) / 2.0
@@ -56,14 +59,20 @@ def _search(ctx: dict) -> dict:
     for _ in range(REFINE):
         for g in (a, b):
             if g not in peaks:
-                peaks[g] = _band_peak(ctx, g)
+                tips[g] = _response(ctx, g)
+                peaks[g] = float(tips[g].max())
         if peaks[a] <= peaks[b]:
             hi, b, a = b, a, hi - phi * (hi - lo)
         else:
             lo, a, b = a, b, lo + phi * (hi - lo)
     best = min(peaks, key=peaks.get)
+    # a gain per frequency: at each frequency the best of the gains tried there
+    per_f = np.min(np.stack(list(tips.values())), axis=0)
+    gains = np.array(list(tips))[np.argmin(np.stack(list(tips.values())), axis=0)]
     return {"context": ctx, "best_gain": best, "band_peak_m": peaks[best],
-            "band_peak_by_gain_m": {f"{g:.4f}": v for g, v in sorted(peaks.items())}}
+            "band_peak_by_gain_m": {f"{g:.4f}": v for g, v in sorted(peaks.items())},
+            "per_frequency": {"band_peak_m": float(per_f.max()), "gains": gains.tolist(),
+                              "tip_amplitude_m": per_f.tolist()}}
 
 
 def main(argv=None) -> dict:
@@ -83,13 +92,15 @@ def main(argv=None) -> dict:
     for (ctx, split), r in zip(CONTEXT_GRID, found):
         c, lk = context_entry(committed, ctx), context_entry(lookup, ctx)
         ref = c["passive_optimum_band_peak_m"]
+        r["per_frequency"]["vs_passive_optimum_pct"] = 100.0 * (r["per_frequency"]["band_peak_m"] / ref - 1.0)
         r.update(split=split, passive_optimum_band_peak_m=ref,
                  vs_passive_optimum_pct=100.0 * (r["band_peak_m"] / ref - 1.0),
                  nominal_table_pct=lk["nominal_table"]["vs_passive_optimum_pct"],
                  adaptive_table_pct=lk["adaptive_table"]["vs_passive_optimum_pct"],
                  sac_iqm_pct=c["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"])
         out["contexts"].append(r)
-        print(f"{split:13s} {ctx}: best gain {r['best_gain']:.3f}, {r['vs_passive_optimum_pct']:+.1f} % (table "
+        print(f"{split:13s} {ctx}: best gain {r['best_gain']:.3f}, {r['vs_passive_optimum_pct']:+.1f} %; a gain per "
+              f"frequency {r['per_frequency']['vs_passive_optimum_pct']:+.1f} % (table "
               f"{r['nominal_table_pct']:+.1f}, adaptive {r['adaptive_table_pct']:+.1f}, SAC IQM {r['sac_iqm_pct']:+.1f})",
               flush=True)
     out["wall_time_s"] = round(time.time() - t0, 1)
