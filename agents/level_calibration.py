@@ -25,7 +25,6 @@ from pathlib import Path
 
 import numpy as np
 
-from damper_env.envs.config import TIP_REF
 from damper_env.envs.cycle_batch import CONTROL_PERIOD
 from damper_env.envs.cycle_vector import DamperCycleVectorEnv
 from damper_env.envs.feedforward import (
@@ -66,8 +65,7 @@ def _amplitudes(ratio: float, freqs: np.ndarray, settings: EvalSettings) -> np.n
         if ratio <= 1.0:
             b.clip_load[rows] = ratio * max_load
         b.play(acts[rows], rows)
-        f = b._feats[rows]
-        amp = TIP_REF * np.maximum(np.hypot(f[:, 0], f[:, 1]), np.hypot(f[:, 2], f[:, 3]))
+        amp = b.tip_amplitude_1x(rows)
         late = (b.k[rows] - b.steps[rows]) >= k_lo  # the cycle started inside the window
         total[rows[late]] += amp[late]
         count[rows[late]] += 1

@@ -21,6 +21,8 @@ from functools import cache
 from pathlib import Path
 from statistics import median
 
+from agents.evaluation.context_report import context_entry
+
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 MINUS = "\u2212"
@@ -438,8 +440,8 @@ def lookup_table() -> str:
 
 def lookup_contexts() -> str:
     d = load(LOOKUP_CONTEXTS)
-    gains = {json.dumps(e["context"], sort_keys=True): e for e in load(GAIN_ORACLE)["contexts"]}
-    entries = [{**e, "gain_oracle": gains[json.dumps(e["context"], sort_keys=True)]} for e in d["contexts"]]
+    gains = load(GAIN_ORACLE)["contexts"]
+    entries = [{**e, "gain_oracle": context_entry(gains, e["context"])} for e in d["contexts"]]
     cols = ("nominal_table", "scaled_table", "feasible_scaled_table", "limit_scaled_table", "adaptive_table")
     rows = []
     for e in entries:

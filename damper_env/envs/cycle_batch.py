@@ -149,7 +149,7 @@ class CycleBatch:
         #: the agent's action size: the schedule's n_act, or 1 (the gain) with feedforward="gain_lookup"
         self.n_agent = 1 if self.learned_gain else self.n_act
         if self.adaptive and level_normalized:
-            raise ValueError("feedforward='adaptive_lookup' scales the loads by its own level estimate; it takes "
+            raise ValueError(f"feedforward={feedforward!r} scales the loads by its own gain; it takes "
                              "level_normalized=False (got True)")
         self.ff_gain = np.ones(n)
         self.ff_level = np.ones(n)  # the last level estimate
@@ -261,14 +261,18 @@ class CycleBatch:
         """The level-adaptive table's update after a cycle of ``rows``: keep the larger blade's 1x
         tip amplitude, and every LEVEL_EVERY cycles since the reset set the gain to the level
         that the mean of the last LEVEL_AVERAGE explains (``LevelAdaptiveTable.next_gain``)."""
-        f = self._feats[rows]
-        amp = TIP_REF * np.maximum(np.hypot(f[:, 0], f[:, 1]), np.hypot(f[:, 2], f[:, 3]))
         c = self.cycle[rows]
-        self.ff_amplitude[rows, (c - 1) % LEVEL_AVERAGE] = amp
+        self.ff_amplitude[rows, (c - 1) % LEVEL_AVERAGE] = self.tip_amplitude_1x(rows)
         due = rows[(c % LEVEL_EVERY == 0) & (c >= LEVEL_EVERY)]
         if due.size:
             self.ff_level[due], self.ff_gain[due] = self.feedforward.next_gain(
                 self.frequency[due], self.ff_amplitude[due].mean(axis=1), self.ff_gain[due], self.ff_level[due])
+
+    def tip_amplitude_1x(self, rows: np.ndarray) -> np.ndarray:
+        """The larger blade's 1x tip amplitude (m) over the last cycle of each env in ``rows``
+        (from its harmonic features, about the cycle mean)."""
+        f = self._feats[rows]
+        return TIP_REF * np.maximum(np.hypot(f[:, 0], f[:, 1]), np.hypot(f[:, 2], f[:, 3]))
 
     def physics(self, a: np.ndarray, rows: np.ndarray):
         """The physics of ``play``: the schedules of ``a`` through the next cycle of each env in

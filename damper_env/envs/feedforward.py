@@ -21,6 +21,7 @@ number ``gain_for_action`` maps to g, and each decision plays the table times g.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from dataclasses import dataclass
@@ -28,8 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["LOOKUP_TABLE_PATH", "LEVEL_CALIBRATION_PATH", "LevelAdaptiveTable", "FEEDFORWARD_NAMES", "FeedforwardTable", "load_schedule_table", "schedule_table",
-           "feedforward_table", "fixed_gain_table", "gain_for_action", "scaled_actions", "load_level_calibration", "schedule_waveform", "clipped_schedule", "feasible_schedule"]
+__all__ = ["LOOKUP_TABLE_PATH", "LEVEL_CALIBRATION_PATH", "FEEDFORWARD_NAMES", "FeedforwardTable", "LevelAdaptiveTable",
+           "load_schedule_table", "schedule_table", "feedforward_table", "fixed_gain_table", "gain_for_action",
+           "scaled_actions", "load_level_calibration", "schedule_waveform", "clipped_schedule", "feasible_schedule"]
 
 #: the nominal lookup table (its rows: frequency_hz, schedule_N), written by agents.schedule_oracle --lookup
 LOOKUP_TABLE_PATH = Path(__file__).with_name("data") / "lookup_schedules.json"
@@ -65,8 +67,12 @@ class FeedforwardTable:
         """The actions at the nearest table frequency of each of ``frequency`` (Hz; the lower one at an
         exact tie; a frequency on a midpoint such as 23.1 Hz between 23.05 and 23.15 is no exact tie
         in float64, and takes the upper entry there)."""
+        return self.actions[self.entry(frequency)]
+
+    def entry(self, frequency) -> np.ndarray:
+        """The index of the nearest table frequency of each of ``frequency`` (Hz), as ``__call__`` picks it."""
         f = np.atleast_1d(np.asarray(frequency, float))
-        return self.actions[np.abs(f[:, None] - self.frequencies[None, :]).argmin(axis=1)]
+        return np.abs(f[:, None] - self.frequencies[None, :]).argmin(axis=1)
 
 
 def _check_schedule(name: str, f, sched, harmonics: int) -> None:
@@ -157,8 +163,8 @@ class LevelAdaptiveTable(FeedforwardTable):
         g = np.broadcast_to(np.asarray(gain, float), f.shape)
         prev = np.broadcast_to(np.asarray(previous, float), f.shape)
         y = np.log(np.maximum(np.atleast_1d(np.asarray(amplitude, float)), 1e-300) / g)
-        entry = self._entry(f)
-        cal_entry = self._entry(self.cal_frequencies)
+        entry = self.entry(f)
+        cal_entry = self.entry(self.cal_frequencies)
         log_r = np.log(self.ratios)
         out = np.empty(f.size)
         for i in range(f.size):
@@ -177,9 +183,6 @@ class LevelAdaptiveTable(FeedforwardTable):
             return g, g
         lam = self.level(frequency, amplitude, gain, previous)
         return lam, np.clip(lam, LEVEL_GAIN_MIN, LEVEL_GAIN_MAX)
-
-    def _entry(self, f: np.ndarray) -> np.ndarray:
-        return np.abs(np.asarray(f, float)[:, None] - self.frequencies[None, :]).argmin(axis=1)
 
 
 def _interp_linear(x: float, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
@@ -239,9 +242,8 @@ def fixed_gain_table(gain: float, harmonics: int, action_for_schedule) -> LevelA
     decision on, never re-estimated (a ``feedforward`` value for the per-cycle env)."""
     if isinstance(gain, bool) or not isinstance(gain, (int, float)) or not (LEVEL_GAIN_MIN <= gain <= LEVEL_GAIN_MAX):
         raise ValueError(f"gain={gain!r} must be a number in [{LEVEL_GAIN_MIN}, {LEVEL_GAIN_MAX}]")
-    base = feedforward_table("adaptive_lookup", harmonics, action_for_schedule)
-    return LevelAdaptiveTable(base.frequencies, base.actions, base.cal_frequencies, base.ratios, base.amplitude,
-                              float(gain))
+    return dataclasses.replace(feedforward_table("adaptive_lookup", harmonics, action_for_schedule),
+                               fixed_gain=float(gain))
 
 
 def feedforward_table(value, harmonics: int, action_for_schedule) -> FeedforwardTable | None:
