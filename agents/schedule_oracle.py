@@ -4,6 +4,7 @@ each frequency of the evaluation grid, found by HBM (``damper_env.hbm.oracle``).
     python -m agents.schedule_oracle                 # the default physics, 2 processes
     python -m agents.schedule_oracle --workers 1 --out /tmp/table.json
     python -m agents.schedule_oracle --lookup        # the lookup-table controller's table
+    python -m agents.schedule_oracle --library       # the tables of feedforward="identify_lookup" (LIBRARY_CONTEXTS)
 
 The search is too slow for every ``evaluate.py`` (15-150 s of HBM solves per frequency),
 so it is run once per physics, as the classical laws are tuned once (``agents.tuning``),
@@ -29,10 +30,10 @@ from pathlib import Path
 
 import numpy as np
 
-from damper_env.envs.feedforward import LOOKUP_TABLE_PATH, load_schedule_table
+from damper_env.envs.feedforward import LIBRARY_DIR, LOOKUP_TABLE_PATH, load_schedule_table
 
-__all__ = ["TABLE_PATH", "LOOKUP_PATH", "LOOKUP_FREQUENCIES", "hbm_arguments", "load_table", "table_physics",
-           "table_path_for", "build_table", "main"]
+__all__ = ["TABLE_PATH", "LOOKUP_PATH", "LOOKUP_FREQUENCIES", "LIBRARY_CONTEXTS", "hbm_arguments", "load_table",
+           "table_physics", "table_path_for", "table_label", "build_table", "build_library", "main"]
 
 TABLE_PATH = Path(__file__).with_name("optimal_schedules.json")
 #: the same search at frequencies disjoint from the evaluation grid: the table of the
@@ -183,6 +184,48 @@ def table_path_for(env_kwargs) -> Path | None:
     return None
 
 
+#: the contexts of the identifying table's library (``damper_env.envs.feedforward.ContextIdentifyingTable``;
+#: the nominal lookup table is its first entry): mu across the envelope at its top excitation level,
+#: from which every lower level is reached exactly by scaling down (homogeneity), none of them a
+#: context of the envelope evaluation's grid. Each is searched at the 20 frequencies of that grid's
+#: ``context_frequency_grid`` (so the library's own entries sit on it; ``benchmarks/identify_contexts.py``
+#: also plays a grid shifted off them).
+LIBRARY_CONTEXTS = tuple({"excitation_amplitude": 200.0, "friction_coefficient": mu, "contact_stiffness": 1.0e8}
+                         for mu in (0.3, 0.4, 0.5, 0.6))
+
+
+def table_label(ctx: dict) -> str:
+    """A context table's file name (the library's, ``benchmarks/context_oracle``'s): ``a200_mu040_k1.0e8``."""
+    return (f"a{ctx['excitation_amplitude']:g}_mu{round(100 * ctx['friction_coefficient']):03d}_"
+            f"k{ctx['contact_stiffness']:.1e}".replace("e+0", "e"))
+
+
+def _library_table(ctx: dict) -> str:
+    from agents.evaluation.contexts import context_frequency_grid
+
+    k = ctx["contact_stiffness"]
+    kw = {"excitation_amplitude": ctx["excitation_amplitude"],
+          "physics": {"damper": {"friction_coefficient": ctx["friction_coefficient"], "normal_stiffness": k,
+                                 "tangential_stiffness": k}}}
+    out = LIBRARY_DIR / f"{table_label(ctx)}.json"
+    resume = any(LIBRARY_DIR.glob(f"{out.name}.*part*"))
+    t = build_table(kw, [float(f) for f in context_frequency_grid()[0]], 1, out, resume=resume)
+    t["context"] = dict(ctx)
+    out.write_text(json.dumps(t, indent=1))
+    return str(out)
+
+
+def build_library(workers: int = 2) -> None:
+    """Search every context of ``LIBRARY_CONTEXTS`` without a table yet, one process each."""
+    LIBRARY_DIR.mkdir(exist_ok=True)
+    todo = [c for c in LIBRARY_CONTEXTS if not (LIBRARY_DIR / f"{table_label(c)}.json").exists()]
+    if not todo:
+        return
+    with ProcessPoolExecutor(min(workers, len(todo))) as pool:
+        for path in pool.map(_library_table, todo):
+            print(f"wrote {path}", flush=True)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m agents.schedule_oracle", description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=str(TABLE_PATH), help="where to write the table (default: %(default)s)")
@@ -193,7 +236,14 @@ def main(argv=None) -> int:
                          "unless --out is given")
     ap.add_argument("--resume", action="store_true",
                     help="keep the frequencies an interrupted run saved (its .part files next to --out)")
+    ap.add_argument("--library", action="store_true",
+                    help=f"the identifying table's library: LIBRARY_CONTEXTS, one process each, into {LIBRARY_DIR}")
     args = ap.parse_args(argv)
+    if args.library:
+        if args.lookup or args.frequencies is not None or args.out != str(TABLE_PATH):
+            ap.error("--library writes its own tables (LIBRARY_CONTEXTS); drop --lookup, --frequencies and --out")
+        build_library(args.workers)
+        return 0
     if args.lookup:
         if args.frequencies is not None:
             ap.error("--lookup takes its own frequencies (LOOKUP_FREQUENCIES); drop --frequencies")

@@ -31,16 +31,11 @@ from agents.evaluation.context_report import context_entry
 from agents.evaluation.contexts import CONTEXT_GRID, context_frequency_grid
 from agents.evaluation.models import evaluate_lookup_table, evaluate_schedule_table
 from agents.schedule_oracle import LOOKUP_PATH, build_table, load_table
+from agents.schedule_oracle import table_label as label_of
 
 ROOT = Path(__file__).resolve().parents[1]
 TABLES = ROOT / "benchmarks" / "context_oracle"
 ENVELOPE = ROOT / "docs" / "results" / "envelope" / "summary.json"
-
-
-def label_of(ctx: dict) -> str:
-    """The table file's name of a context: ``a45_mu050_k1.4e8``."""
-    return (f"a{ctx['excitation_amplitude']:g}_mu{round(100 * ctx['friction_coefficient']):03d}_"
-            f"k{ctx['contact_stiffness']:.1e}".replace("e+0", "e"))
 
 
 #: (label, context): the interpolation contexts of the envelope grid, in the order searched:

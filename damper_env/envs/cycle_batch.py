@@ -30,8 +30,11 @@ from .cycle import (
     sample_rows,
 )
 from .feedforward import (
+    ESTIMATED_CONTEXT,
+    ID_CYCLES,
     LEVEL_AVERAGE,
     LEVEL_EVERY,
+    ContextIdentifyingTable,
     LevelAdaptiveTable,
     feedforward_table,
     gain_for_action,
@@ -146,6 +149,16 @@ class CycleBatch:
         #: (m) and its ceiling of the commanded load (N; max_load unless the table lowers it)
         self.adaptive = isinstance(self.feedforward, LevelAdaptiveTable)
         self.learned_gain = self.adaptive and self.feedforward.learned
+        #: ``identify_lookup``: each env's observations of its first cycles, its context estimate
+        #: (NaN until identified), its library table (-1: the nominal one) and that table's action
+        self.identifying = isinstance(self.feedforward, ContextIdentifyingTable)
+        if self.identifying and (level_normalized or harmonics != 2):
+            raise ValueError(f"feedforward='identify_lookup' reads the observations of harmonics=2 and "
+                             f"level_normalized=False (got harmonics={harmonics}, level_normalized={level_normalized})")
+        self.id_obs = np.zeros((n, ID_CYCLES + 1, self.space.shape[0]))
+        self.ff_estimate = np.full((n, len(ESTIMATED_CONTEXT)), np.nan)
+        self.ff_table = np.full(n, -1, dtype=np.int64)
+        self.ff_action = np.zeros((n, self.n_act))
         #: the agent's action size: the schedule's n_act, or 1 (the gain) with feedforward="gain_lookup"
         self.n_agent = 1 if self.learned_gain else self.n_act
         if self.adaptive and level_normalized:
@@ -178,6 +191,10 @@ class CycleBatch:
         self.ff_gain[i] = self.feedforward.initial_gain if self.adaptive else 1.0
         self.ff_level[i] = self.ff_gain[i]
         self.clip_load[i] = self.sim.max_load
+        if self.identifying:
+            self.id_obs[i] = 0.0
+            self.ff_estimate[i] = np.nan
+            self.ff_table[i] = -1
         self.carry[i, 1] = sample_rows(sim.meas[i : i + 1], sim.states[i : i + 1, self.root_cols], self.coef)[0]
         self.n_carry[i] = 1
 
@@ -198,10 +215,13 @@ class CycleBatch:
         if self.feedforward is None:
             return a
         ff = self.feedforward(self.frequency[rows])
+        if self.identifying:
+            known = self.ff_table[rows] >= 0
+            ff[known] = self.ff_action[rows[known]]
         if self.learned_gain:  # the agent's one number is the gain; nothing is added
             self.ff_gain[rows] = gain_for_action(a[:, 0])
             a = np.zeros_like(ff)
-        if self.adaptive:
+        if self.adaptive or self.identifying:
             ff = scaled_actions(ff, self.ff_gain[rows])
             self.clip_load[rows] = self.ff_gain[rows] * self.sim.max_load
         return np.clip(ff + a, -1.0, 1.0)
@@ -256,6 +276,27 @@ class CycleBatch:
         self._buf = (meas, samples, cmds)
         if self.adaptive and not self.learned_gain:
             self._adapt(rows)
+        if self.identifying:
+            self._identify(rows)
+
+    def _identify(self, rows: np.ndarray) -> None:
+        """``identify_lookup``'s update after a cycle of ``rows``: keep the observations of the
+        reset's cycle and of the first ID_CYCLES decisions; after the last of them estimate the
+        context and switch to the library's table for it (``ContextIdentifyingTable``)."""
+        d = self.cycle[rows] - 1
+        early = d <= ID_CYCLES
+        self.id_obs[rows[early], d[early]] = self.obs[rows[early]]
+        ff = self.feedforward
+        due = rows[(d == ID_CYCLES) & ff.in_band(self.frequency[rows])]
+        if due.size == 0:
+            return
+        est = ff.estimator(self.id_obs[due], self.frequency[due])
+        self.ff_estimate[due] = est
+        for i, e in zip(due, est):
+            j, g = ff.choose(e)
+            self.ff_table[i] = j
+            self.ff_action[i] = ff.library_tables[j](self.frequency[i : i + 1])[0]
+            self.ff_gain[i] = g
 
     def _adapt(self, rows: np.ndarray) -> None:
         """The level-adaptive table's update after a cycle of ``rows``: keep the larger blade's 1x
@@ -442,8 +483,12 @@ class CycleBatch:
         info["mean_square_root_stress"] = self.mss[i].copy()
         info["cycle_steps"] = int(self.steps[i])
         info["cycle"] = int(self.cycle[i] - 1)
-        if self.adaptive:
+        if self.adaptive or self.identifying:
             info["feedforward_gain"] = float(self.ff_gain[i])
+        if self.identifying:
+            est = self.ff_estimate[i]  # None until identified (a NaN would fail every equality check)
+            info["context_estimate"] = None if np.isnan(est).any() else dict(zip(ESTIMATED_CONTEXT, est.tolist()))
+            info["feedforward_table"] = int(self.ff_table[i])
         info.update(self.histories(i))
         return info
 
@@ -455,7 +500,10 @@ class CycleBatch:
         info["mean_square_root_stress"] = self.mss.copy()
         info["cycle_steps"] = self.steps.copy()
         info["cycle"] = self.cycle - 1
-        if self.adaptive:
+        if self.adaptive or self.identifying:
             info["feedforward_gain"] = self.ff_gain.copy()
+        if self.identifying:
+            info["context_estimate"] = self.ff_estimate.copy()
+            info["feedforward_table"] = self.ff_table.copy()
         info.update(self.batch_histories())
         return info

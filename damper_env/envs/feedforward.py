@@ -17,6 +17,10 @@ evaluation grid (``python -m agents.schedule_oracle --lookup``), the table that 
 from the blades' 1x response and scales the table's loads, and the actuator's ceiling, by it.
 ``feedforward="gain_lookup"`` lets the agent set that gain instead: its action is the one
 number ``gain_for_action`` maps to g, and each decision plays the table times g.
+``feedforward="identify_lookup"`` (``ContextIdentifyingTable``) plays the nominal table for
+``ID_CYCLES`` decisions, estimates the context (excitation level, mu, contact stiffness) from
+the observations of those cycles with ``ContextEstimator``, and then plays the table of its
+library nearest to the estimate, scaled to the estimated level.
 """
 
 from __future__ import annotations
@@ -29,7 +33,12 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["LOOKUP_TABLE_PATH", "LEVEL_CALIBRATION_PATH", "FEEDFORWARD_NAMES", "FeedforwardTable", "LevelAdaptiveTable",
+from ..physics.params import ScenarioParams
+from .contexts import nominal_context
+
+__all__ = ["LOOKUP_TABLE_PATH", "LEVEL_CALIBRATION_PATH", "CONTEXT_ESTIMATOR_PATH", "LIBRARY_DIR", "FEEDFORWARD_NAMES",
+           "FeedforwardTable", "LevelAdaptiveTable", "ContextEstimator", "ContextIdentifyingTable", "ID_CYCLES",
+           "load_context_estimator", "load_library",
            "load_schedule_table", "schedule_table", "feedforward_table", "fixed_gain_table", "gain_for_action",
            "scaled_actions", "load_level_calibration", "schedule_waveform", "clipped_schedule", "feasible_schedule"]
 
@@ -37,8 +46,14 @@ __all__ = ["LOOKUP_TABLE_PATH", "LEVEL_CALIBRATION_PATH", "FEEDFORWARD_NAMES", "
 LOOKUP_TABLE_PATH = Path(__file__).with_name("data") / "lookup_schedules.json"
 #: the level calibration of the nominal table, written by ``python -m agents.level_calibration``
 LEVEL_CALIBRATION_PATH = Path(__file__).with_name("data") / "lookup_level_calibration.json"
+#: the context estimator of ``identify_lookup``, written by ``python -m agents.context_estimator``
+CONTEXT_ESTIMATOR_PATH = Path(__file__).with_name("data") / "context_estimator.json"
+#: the library of ``identify_lookup``: optimal-schedule tables at contexts off the evaluation grid,
+#: written by ``python -m agents.schedule_oracle --library``
+LIBRARY_DIR = Path(__file__).with_name("data") / "library"
 #: the named tables that ``feedforward`` accepts (``adaptive_lookup``: the same table, level-adaptive)
-FEEDFORWARD_NAMES = {"lookup": LOOKUP_TABLE_PATH, "adaptive_lookup": LOOKUP_TABLE_PATH, "gain_lookup": LOOKUP_TABLE_PATH}
+FEEDFORWARD_NAMES = {"lookup": LOOKUP_TABLE_PATH, "adaptive_lookup": LOOKUP_TABLE_PATH, "gain_lookup": LOOKUP_TABLE_PATH,
+                     "identify_lookup": LOOKUP_TABLE_PATH}
 #: ``feedforward="gain_lookup"``: the agent's action is one number a in [-1, 1], the table's gain
 #: g = GAIN_ACTION_MIN ** ((1 - a) / 2), log-uniform over [GAIN_ACTION_MIN, 1]
 GAIN_ACTION_MIN = 0.1
@@ -213,6 +228,124 @@ def _nearest_crossing(x: np.ndarray, y: np.ndarray, target: float, ref: float) -
     return float(best)
 
 
+#: ``identify_lookup``: the nominal table is played for ID_CYCLES decisions after a reset; the
+#: observations of the reset's cycle and of those decisions are the estimator's input
+ID_CYCLES = 8
+#: the observation entries the estimator reads at each of those cycles: the tips' and the
+#: platform's harmonic features and the cycle-mean load (``SemiActiveDamperCycleEnv``, Observation Space)
+ID_OBS_FEATURES = 11
+#: the context features the estimator gives, in this order (the names of ``info["context"]``)
+ESTIMATED_CONTEXT = ("excitation_amplitude", "friction_coefficient", "contact_stiffness")
+#: the library's choice: the distance from the estimate to a table's context weighs a difference
+#: of mu by LIBRARY_MU_SCALE, of the stiffness by a factor LIBRARY_STIFFNESS_FACTOR, and a table
+#: built below the estimated level (it would have to be scaled up, past the actuator's limit) by
+#: a factor LIBRARY_LEVEL_FACTOR of the shortfall; scaling down is exact (homogeneity) and free
+LIBRARY_MU_SCALE = 0.1
+LIBRARY_STIFFNESS_FACTOR = 2.0
+LIBRARY_LEVEL_FACTOR = 1.5
+
+
+@dataclass(frozen=True, eq=False)
+class ContextEstimator:
+    """A small network (``layers``: (W, b) pairs, SiLU between them) from the first cycles'
+    observations under the nominal table to the context: (log(A / A_ref), mu, log(k / k_ref)), in
+    the units of ``y_mean``/``y_std``, where ``reference`` = (A_ref, k_ref) is the nominal context. Trained on simulated contexts of the envelope (supervised,
+    the contexts known in simulation) by ``python -m agents.context_estimator``; valid over the
+    frequencies ``band`` (Hz) and the envelope it was trained on, with the default physics otherwise
+    and the settled start."""
+
+    layers: tuple
+    x_mean: np.ndarray
+    x_std: np.ndarray
+    y_mean: np.ndarray
+    y_std: np.ndarray
+    band: tuple
+    reference: tuple
+
+    @staticmethod
+    def inputs(history: np.ndarray, frequency) -> np.ndarray:
+        """The network's input rows: ``history`` (n, ID_CYCLES + 1, >= 16), each env's observations
+        of the reset's cycle and of its first ID_CYCLES decisions, and ``frequency`` (n,) Hz: every
+        cycle's first ID_OBS_FEATURES entries, the action of the first decision (the table's, which
+        tells the entry played) and the frequency, scaled."""
+        h = np.asarray(history, float)
+        n = h.shape[0]
+        f = np.asarray(frequency, float).reshape(n, 1)
+        return np.concatenate([h[:, : ID_CYCLES + 1, :ID_OBS_FEATURES].reshape(n, -1),
+                               h[:, 1, ID_OBS_FEATURES : ID_OBS_FEATURES + 5], (f - 23.75) / 1.35], axis=1)
+
+    def __call__(self, history: np.ndarray, frequency) -> np.ndarray:
+        """The estimated contexts (n, 3): excitation amplitude (N/m), mu, contact stiffness (N/m)."""
+        y = np.array([self._forward(x) for x in (self.inputs(history, frequency) - self.x_mean) / self.x_std])
+        y = y.reshape(-1, len(self.y_mean)) * self.y_std + self.y_mean
+        a_ref, k_ref = self.reference
+        return np.stack([a_ref * np.exp(y[:, 0]), y[:, 1], k_ref * np.exp(y[:, 2])], axis=1)
+
+    def _forward(self, x: np.ndarray) -> np.ndarray:
+        """The network on one standardised input row. Row by row, so that an env's estimate does
+        not depend on the other envs of its batch (a matrix product's rounding does)."""
+        for k, (w, b) in enumerate(self.layers):
+            x = x @ w + b
+            if k < len(self.layers) - 1:
+                x = x / (1.0 + np.exp(-x))  # SiLU
+        return x
+
+
+def load_context_estimator(path=CONTEXT_ESTIMATOR_PATH) -> ContextEstimator:
+    """The estimator of a file written by ``agents.context_estimator``."""
+    d = json.loads(Path(path).read_text())
+    layers = tuple((np.array(w, float), np.array(b, float)) for w, b in d["layers"])
+    return ContextEstimator(layers, *(np.array(d[k], float) for k in ("x_mean", "x_std", "y_mean", "y_std")),
+                            tuple(d["band_hz"]), (float(d["reference"]["excitation_amplitude"]),
+                                                  float(d["reference"]["contact_stiffness"])))
+
+
+def load_library(directory=LIBRARY_DIR) -> list[tuple[dict, dict]]:
+    """[(context, table {frequency Hz: schedule})] of every table file in ``directory``, by name."""
+    out = []
+    for p in sorted(Path(directory).glob("*.json")):
+        data = json.loads(p.read_text())
+        out.append(({k: float(data["context"][k]) for k in ESTIMATED_CONTEXT},
+                    {float(r["frequency_hz"]): r["schedule_N"] for r in data["rows"]}))
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class ContextIdentifyingTable(FeedforwardTable):
+    """The nominal table (its ``frequencies`` and ``actions``) until the context is identified,
+    then the library's table nearest to the estimate, scaled to the estimated level.
+
+    For the first ID_CYCLES decisions after a reset the env plays the nominal table, as
+    ``"lookup"`` does, bit for bit. The ``estimator`` then reads the observations of those cycles
+    (the response to the switch from the passive load to the table tells mu apart from the level,
+    which a steady amplitude does not) and gives (A, mu, k). Of the ``library`` (contexts
+    ``library_contexts``, tables ``library_tables``, each optimal at its context) the nearest one
+    (``choose``) is played from then on, every load and the command's ceiling times
+    g = min(1, A / A_table): by homogeneity in (excitation, load) that is the table's own response
+    times g at its mu and stiffness. Outside the estimator's ``band`` the nominal table plays on.
+    """
+
+    estimator: ContextEstimator = None
+    library_contexts: tuple = ()
+    library_tables: tuple = ()
+
+    def choose(self, estimate) -> tuple[int, float]:
+        """(index into the library, gain) for an estimated context (A N/m, mu, k N/m)."""
+        a, mu, k = (float(x) for x in estimate)
+        best, best_d = 0, math.inf
+        for j, c in enumerate(self.library_contexts):
+            d = (((mu - c["friction_coefficient"]) / LIBRARY_MU_SCALE) ** 2
+                 + (math.log(k / c["contact_stiffness"]) / math.log(LIBRARY_STIFFNESS_FACTOR)) ** 2
+                 + (max(0.0, math.log(a / c["excitation_amplitude"])) / math.log(LIBRARY_LEVEL_FACTOR)) ** 2)
+            if d < best_d:
+                best, best_d = j, d
+        return best, min(1.0, a / self.library_contexts[best]["excitation_amplitude"])
+
+    def in_band(self, frequency) -> np.ndarray:
+        f = np.asarray(frequency, float)
+        return (f >= self.estimator.band[0]) & (f <= self.estimator.band[1])
+
+
 def gain_for_action(a) -> np.ndarray:
     """The table's gain for the ``gain_lookup`` action ``a`` in [-1, 1]: GAIN_ACTION_MIN ** ((1 - a) / 2)."""
     return GAIN_ACTION_MIN ** ((1.0 - np.asarray(a, float)) / 2.0)
@@ -262,6 +395,13 @@ def feedforward_table(value, harmonics: int, action_for_schedule) -> Feedforward
         if value not in FEEDFORWARD_NAMES:
             raise ValueError(f"feedforward={value!r} must be None, one of {list(FEEDFORWARD_NAMES)} or a dict "
                              "{frequency Hz: {'mean': N, 'cos': [...], 'sin': [...]}}")
+        if value == "identify_lookup":
+            base = feedforward_table("lookup", harmonics, action_for_schedule)
+            nominal = nominal_context(ScenarioParams())
+            lib = [({k: nominal[k] for k in ESTIMATED_CONTEXT}, base)]
+            lib += [(c, feedforward_table(t, harmonics, action_for_schedule)) for c, t in load_library()]
+            return ContextIdentifyingTable(base.frequencies, base.actions, load_context_estimator(),
+                                           tuple(c for c, _ in lib), tuple(t for _, t in lib))
         if value in ("adaptive_lookup", "gain_lookup"):
             base = feedforward_table("lookup", harmonics, action_for_schedule)
             cal = load_level_calibration()

@@ -1,0 +1,134 @@
+"""The identifying table across the envelope: a blind controller that infers the context.
+
+    python benchmarks/identify_contexts.py [--out benchmarks/results_identify_contexts.json] [--workers 2]
+
+``feedforward="identify_lookup"`` of the per-cycle env with the zero residual
+(``damper_env.envs.feedforward.ContextIdentifyingTable``): the nominal table for the first
+``ID_CYCLES`` decisions, then the library's table nearest to the context that the estimator
+(``python -m agents.context_estimator``) infers from those cycles, scaled to the estimated level.
+It never sees the context. At each context of ``agents.evaluation.contexts.CONTEXT_GRID``, the
+3 s protocol:
+
+* on the envelope grid (``context_frequency_grid``, 20 frequencies), against each context's
+  passive optimum from ``docs/results/envelope/summary.json``;
+* on the same grid shifted by ``SHIFT_HZ``, off every entry of the library's tables (which sit on
+  the envelope grid) and of the nominal table (on the 0.05 Hz points between), against the best of the passive optimum's mass and its two neighbours on
+  ``MASS_GRID`` run on that shifted grid (1 ms env, ``actuation="passive"``);
+* the estimate at every frequency (info ``context_estimate``) against the true context;
+* beside it, from the same summary and ``benchmarks/results_lookup_contexts.json`` (not
+  recomputed): the nominal table blind to the context, the SAC default's IQM.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+ENVELOPE = ROOT / "docs" / "results" / "envelope" / "summary.json"
+LOOKUP_CONTEXTS = ROOT / "benchmarks" / "results_lookup_contexts.json"
+#: the second frequency grid: the envelope grid moved by a quarter of its finest step
+SHIFT_HZ = 0.025
+
+
+def _identify(ctx: dict, freqs, in_band) -> dict:
+    """Band peak, per-frequency tips, estimates and tables of the identifying table at ``ctx``."""
+    from agents.evaluation import EvalSettings
+    from agents.evaluation.rollouts import evaluate_cycle_policy
+    from agents.policies import ConstantPolicy
+    from damper_env.envs.cycle_vector import DamperCycleVectorEnv
+    from damper_env.envs.feedforward import ESTIMATED_CONTEXT, ID_CYCLES
+
+    kw = {"contexts": ctx, "feedforward": "identify_lookup"}
+    zero = ConstantPolicy(np.zeros(5))
+    fr = evaluate_cycle_policy(zero, freqs, in_band, EvalSettings(), kw)
+    # the estimates: the same envs' first ID_CYCLES decisions (the evaluation's seed and start)
+    n = len(freqs)
+    venv = DamperCycleVectorEnv(num_envs=n, max_episode_steps=None, **kw)
+    venv.reset_many([EvalSettings().seed] * n, [{"excitation_frequency": float(f)} for f in freqs])
+    for _ in range(ID_CYCLES):
+        *_, info = venv.step(np.zeros((n, 5)))
+    est = info["context_estimate"]
+    return {"band_peak_m": float(fr.band_peak), "tip_amplitude_m": np.asarray(fr.tip_amplitude, float).tolist(),
+            "estimate": {k: est[:, i].tolist() for i, k in enumerate(ESTIMATED_CONTEXT)},
+            "table": info["feedforward_table"].tolist(), "gain": info["feedforward_gain"].tolist()}
+
+
+def _passive_best(ctx: dict, mass: float, freqs, in_band) -> dict:
+    from agents.evaluation import EvalSettings
+    from agents.evaluation.contexts import MASS_GRID
+    from agents.evaluation.rollouts import evaluate_passive
+
+    k = int(np.argmin(np.abs(np.array(MASS_GRID) - mass)))
+    masses = [MASS_GRID[j] for j in (k - 1, k, k + 1) if 0 <= j < len(MASS_GRID)]
+    peaks = {m: float(evaluate_passive(m, freqs, in_band, EvalSettings(), {"contexts": ctx}).band_peak) for m in masses}
+    best = min(peaks, key=peaks.get)
+    return {"mass_kg": best, "band_peak_m": peaks[best], "band_peak_by_mass_m": {f"{m:g}": v for m, v in peaks.items()}}
+
+
+def _context(args) -> dict:
+    ctx, mass = args
+    from agents.evaluation.contexts import context_frequency_grid
+
+    f, b = context_frequency_grid()
+    return {"grid": _identify(ctx, f, b), "shifted": _identify(ctx, f + SHIFT_HZ, b),
+            "shifted_passive": _passive_best(ctx, mass, f + SHIFT_HZ, b)}
+
+
+def main(argv=None) -> dict:
+    ap = argparse.ArgumentParser(description=(__doc__ or "").strip().splitlines()[0])
+    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_identify_contexts.json"))
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args(argv)
+    from agents.evaluation.context_report import context_entry
+    from agents.evaluation.contexts import CONTEXT_GRID
+
+    t0 = time.time()
+    committed = json.loads(ENVELOPE.read_text())["contexts"]
+    lookup = json.loads(LOOKUP_CONTEXTS.read_text())["contexts"]
+    entries = [context_entry(committed, c) for c, _ in CONTEXT_GRID]
+    with ProcessPoolExecutor(args.workers) as ex:
+        found = list(ex.map(_context, [(c, e["passive_optimum_kg"]) for (c, _), e in zip(CONTEXT_GRID, entries)]))
+    out = {"shift_hz": SHIFT_HZ, "contexts": []}
+    for (ctx, split), e, r in zip(CONTEXT_GRID, entries, found):
+        ref = e["passive_optimum_band_peak_m"]
+        sref = r["shifted_passive"]["band_peak_m"]
+        est = r["grid"]["estimate"]
+        err = {"excitation_amplitude_rel": float(np.max(np.abs(np.array(est["excitation_amplitude"]) /
+                                                             ctx["excitation_amplitude"] - 1))),
+               "friction_coefficient_abs": float(np.max(np.abs(np.array(est["friction_coefficient"]) -
+                                                              ctx["friction_coefficient"]))),
+               "contact_stiffness_rel": float(np.max(np.abs(np.array(est["contact_stiffness"]) /
+                                                          ctx["contact_stiffness"] - 1)))}
+        r.update(context=ctx, split=split, passive_optimum_band_peak_m=ref,
+                 vs_passive_optimum_pct=100.0 * (r["grid"]["band_peak_m"] / ref - 1.0),
+                 shifted_vs_passive_optimum_pct=100.0 * (r["shifted"]["band_peak_m"] / sref - 1.0),
+                 largest_estimate_error=err,
+                 nominal_table_pct=context_entry(lookup, ctx)["nominal_table"]["vs_passive_optimum_pct"],
+                 sac_iqm_pct=e["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"])
+        out["contexts"].append(r)
+        print(f"{split:13s} {ctx}: {r['vs_passive_optimum_pct']:+.1f} % (shifted grid "
+              f"{r['shifted_vs_passive_optimum_pct']:+.1f} %); estimate within {100 * err['excitation_amplitude_rel']:.1f} %,"
+              f" mu {err['friction_coefficient_abs']:.3f}, k {100 * err['contact_stiffness_rel']:.1f} %; blind table "
+              f"{r['nominal_table_pct']:+.1f} %, SAC IQM {r['sac_iqm_pct']:+.1f} %", flush=True)
+    for split in ("interpolation", "extrapolation"):
+        rows = [r for r in out["contexts"] if r["split"] == split]
+        out[f"{split}_mean_pct"] = float(np.mean([r["vs_passive_optimum_pct"] for r in rows]))
+        out[f"{split}_worst_pct"] = float(np.max([r["vs_passive_optimum_pct"] for r in rows]))
+        out[f"{split}_shifted_mean_pct"] = float(np.mean([r["shifted_vs_passive_optimum_pct"] for r in rows]))
+        out[f"{split}_shifted_worst_pct"] = float(np.max([r["shifted_vs_passive_optimum_pct"] for r in rows]))
+    out["wall_time_s"] = round(time.time() - t0, 1)
+    Path(args.out).write_text(json.dumps(out, indent=1))
+    print(f"interpolation: mean {out['interpolation_mean_pct']:+.1f} %, worst {out['interpolation_worst_pct']:+.1f} %; "
+          f"shifted grid: mean {out['interpolation_shifted_mean_pct']:+.1f} %, worst "
+          f"{out['interpolation_shifted_worst_pct']:+.1f} %. wrote {args.out} in {out['wall_time_s']} s")
+    return out
+
+
+if __name__ == "__main__":
+    main()

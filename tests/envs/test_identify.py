@@ -1,0 +1,141 @@
+"""``feedforward="identify_lookup"``: the per-cycle env plays the nominal table, identifies the
+context from the first cycles, then plays its library's table for the estimate.
+
+Oracles: the plain ``feedforward="lookup"`` env (the identifying one must play it bit for bit
+until it has identified), the true context that the env was built with (the estimate must find
+it at contexts that neither the estimator's training nor the evaluation grid holds), and the
+library's own definition (its nearest table and the gain by homogeneity).
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import damper_env  # noqa: F401  (registers the envs)
+from damper_env import CYCLE_ENV_ID
+from damper_env.envs import DamperCycleVectorEnv
+from damper_env.envs.feedforward import (
+    ESTIMATED_CONTEXT,
+    ID_CYCLES,
+    ContextIdentifyingTable,
+    load_context_estimator,
+)
+
+#: contexts inside the envelope, off the evaluation grid and off the estimator's Sobol draws
+HELD_OUT = [
+    {"excitation_amplitude": 75.0, "friction_coefficient": 0.4, "contact_stiffness": 1.2e8},
+    {"excitation_amplitude": 150.0, "friction_coefficient": 0.33, "contact_stiffness": 0.7e8},
+    {"excitation_amplitude": 40.0, "friction_coefficient": 0.55, "contact_stiffness": 1.6e8},
+]
+FREQS = [22.93, 23.57, 24.28]
+
+
+def _identify(ctx: dict, freqs) -> tuple[np.ndarray, np.ndarray]:
+    """(each frequency's estimate (A, mu, k), its library table) after ID_CYCLES decisions."""
+    venv = DamperCycleVectorEnv(num_envs=len(freqs), max_episode_steps=None, feedforward="identify_lookup",
+                                contexts=ctx)
+    venv.reset_many([0] * len(freqs), [{"excitation_frequency": f} for f in freqs])
+    zero = np.zeros((len(freqs), venv.batch.n_agent))
+    for _ in range(ID_CYCLES):
+        *_, info = venv.step(zero)
+    return info["context_estimate"], info["feedforward_table"]
+
+
+@pytest.mark.parametrize("ctx", HELD_OUT, ids=["A75-mu0.40", "A150-mu0.33", "A40-mu0.55"])
+def test_the_estimate_finds_the_true_context(ctx):
+    """The env's own context is the oracle. The estimator's held-out RMS errors are about 1-2 % in
+    the level and the stiffness and 0.006 in mu (its file's ``training``); here every estimate must
+    be within 10 % and 0.04."""
+    est, table = _identify(ctx, FREQS)
+    true = np.array([ctx[k] for k in ESTIMATED_CONTEXT])
+    np.testing.assert_allclose(est[:, 0], true[0], rtol=0.1)
+    np.testing.assert_allclose(est[:, 1], true[1], atol=0.04)
+    np.testing.assert_allclose(est[:, 2], true[2], rtol=0.1)
+    assert np.all(table >= 0)
+
+
+def test_it_plays_the_nominal_table_bit_for_bit_until_it_has_identified():
+    """Until the estimate the env is feedforward="lookup" itself (observations and rewards equal);
+    the estimate appears in info after decision ID_CYCLES, and the load schedule changes after it."""
+    kw = dict(excitation_frequency=23.57, contexts=HELD_OUT[2])
+    plain, ident = gym.make(CYCLE_ENV_ID, feedforward="lookup", **kw), gym.make(
+        CYCLE_ENV_ID, feedforward="identify_lookup", **kw)
+    o1, _ = plain.reset(seed=3)
+    o2, i2 = ident.reset(seed=3)
+    np.testing.assert_array_equal(o1, o2)
+    assert i2["context_estimate"] is None and i2["feedforward_table"] == -1
+    zero = np.zeros(plain.action_space.shape, np.float32)
+    for d in range(1, ID_CYCLES + 1):
+        o1, r1, *_, i1 = plain.step(zero)
+        o2, r2, *_, i2 = ident.step(zero)
+        np.testing.assert_array_equal(o1, o2)
+        assert r1 == r2
+        assert (i2["context_estimate"] is None) == (d < ID_CYCLES)
+    *_, i1 = plain.step(zero)
+    *_, i2 = ident.step(zero)
+    assert i2["feedforward_table"] > 0  # mu 0.55 is not the nominal table's
+    assert not np.array_equal(i1["load_command_history"], i2["load_command_history"])
+    assert i2["load_command_history"].max() <= i2["feedforward_gain"] * ident.unwrapped.batch.sim.max_load * (1 + 1e-12)
+
+
+def test_the_library_choice_and_its_gain():
+    """The nearest table in (mu, stiffness), scaled down to the estimated level; a table built below
+    the level is not scaled up (the gain is at most 1)."""
+    env = gym.make(CYCLE_ENV_ID, feedforward="identify_lookup").unwrapped
+    ff = env.batch.feedforward
+    assert isinstance(ff, ContextIdentifyingTable)
+    ctxs = ff.library_contexts
+    for j, c in enumerate(ctxs):
+        half = (0.5 * c["excitation_amplitude"], c["friction_coefficient"], c["contact_stiffness"])
+        assert ff.choose(half) == (j, pytest.approx(0.5))
+    top = max(c["excitation_amplitude"] for c in ctxs)
+    j, g = ff.choose((1.2 * top, ctxs[0]["friction_coefficient"], ctxs[0]["contact_stiffness"]))
+    assert g == 1.0 and ctxs[j]["excitation_amplitude"] == top
+
+
+def test_outside_the_band_it_stays_the_nominal_table():
+    """Off the estimator's band nothing is identified: the nominal table plays on."""
+    lo, hi = load_context_estimator().band
+    venv = DamperCycleVectorEnv(num_envs=2, max_episode_steps=None, feedforward="identify_lookup")
+    venv.reset_many([0, 0], [{"excitation_frequency": lo - 0.5}, {"excitation_frequency": hi + 1.0}])
+    for _ in range(ID_CYCLES + 2):
+        *_, info = venv.step(np.zeros((2, 5)))
+    assert np.all(info["feedforward_table"] == -1) and np.all(np.isnan(info["context_estimate"]))
+    np.testing.assert_array_equal(info["feedforward_gain"], 1.0)
+
+
+def test_vector_env_is_the_single_env():
+    """Sub-envs at different frequencies identify on their own: each is the single env, bit for bit."""
+    ctx = HELD_OUT[0]
+    venv = DamperCycleVectorEnv(num_envs=2, max_episode_steps=None, feedforward="identify_lookup", contexts=ctx)
+    venv.reset_many([4, 4], [{"excitation_frequency": f} for f in FREQS[:2]])
+    singles = [gym.make(CYCLE_ENV_ID, feedforward="identify_lookup", contexts=ctx, excitation_frequency=f,
+                        max_episode_steps=None).unwrapped for f in FREQS[:2]]
+    for s in singles:
+        s.reset(seed=4)
+    for _ in range(ID_CYCLES + 3):
+        ov, rv, *_ = venv.step(np.zeros((2, 5)))
+        for i, s in enumerate(singles):
+            o, r, *_ = s.step(np.zeros(5, np.float32))
+            np.testing.assert_array_equal(o, ov[i])
+            assert r == rv[i]
+
+
+@pytest.mark.parametrize("kw, match", [
+    ({"harmonics": 3}, r"identify_lookup.*harmonics=2.*got harmonics=3"),
+    ({"harmonics": 1}, r"harmonics beyond the env's: 2 terms, at most harmonics=1"),
+    ({"level_normalized": True}, r"identify_lookup.*level_normalized=False.*level_normalized=True"),
+])
+def test_bad_configurations_are_refused(kw, match):
+    with pytest.raises(ValueError, match=match):
+        gym.make(CYCLE_ENV_ID, feedforward="identify_lookup", **kw)
+
+
+def test_checkers_pass():
+    """Smoke test: Gymnasium's checker with the identifying table across the envelope."""
+    from gymnasium.utils.env_checker import check_env
+
+    check_env(gym.make(CYCLE_ENV_ID, feedforward="identify_lookup", contexts="envelope").unwrapped,
+              skip_render_check=True)
