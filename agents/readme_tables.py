@@ -94,6 +94,7 @@ LOOKUP = "benchmarks/results_lookup_table.json"
 LOOKUP_CONTEXTS = "benchmarks/results_lookup_contexts.json"
 GAIN_ORACLE = "benchmarks/results_gain_oracle.json"
 CONTEXT_ORACLE = "benchmarks/results_context_oracle.json"
+IDENTIFY = "benchmarks/results_identify_contexts.json"
 SCREEN = "benchmarks/results_evaluate_screen.json"
 ENVELOPE = "docs/results/envelope/summary.json"
 ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
@@ -480,6 +481,28 @@ def context_oracle() -> str:
                   "of which: not knowing the context", "of which: what learning leaves"], rows)
 
 
+def identify_contexts() -> str:
+    d = load(IDENTIFY)
+    oracle = {json.dumps(e["context"], sort_keys=True): e for e in load(CONTEXT_ORACLE)["contexts"]}
+    rows = []
+    for e in d["contexts"]:
+        c, err = e["context"], e["largest_estimate_error"]
+        o = oracle.get(json.dumps(c, sort_keys=True))
+        rows.append([e["split"], f"{c['excitation_amplitude']:g} N/m, μ {c['friction_coefficient']:g}, "
+                     f"k {c['contact_stiffness'] / 1e8:g}e8",
+                     f"{num(100 * err['excitation_amplitude_rel'], 1)} %, {num(err['friction_coefficient_abs'], 3)}, "
+                     f"{num(100 * err['contact_stiffness_rel'], 1)} %",
+                     bold(pct(e["vs_passive_optimum_pct"]), e["split"] == "interpolation"),
+                     pct(e["shifted_vs_passive_optimum_pct"]), pct(e["nominal_table_pct"]),
+                     "–" if o is None else pct(o["context_aware_oracle_pct"]), pct(e["sac_iqm_pct"])])
+    for split in ("interpolation", "extrapolation"):
+        rows.append([f"{split} mean (worst)", "", "", f"{pct(d[f'{split}_mean_pct'])} ({pct(d[f'{split}_worst_pct'])})",
+                     f"{pct(d[f'{split}_shifted_mean_pct'])} ({pct(d[f'{split}_shifted_worst_pct'])})", "", "", ""])
+    return table(["split", "context", "largest error of its estimate over the 20 frequencies: level, μ, stiffness",
+                  "identifying table (blind), envelope grid", f"the same, grid shifted by {d['shift_hz']:g} Hz",
+                  "nominal table, blind", "optimal schedule for the context (oracle)", "SAC default, IQM"], rows)
+
+
 def learning_pilots() -> str:
     d = load(PILOTS23)
     lookup = load(LOOKUP)["grids"]["evaluation"]["nearest"]["vs_passive_reference_pct"]
@@ -736,6 +759,7 @@ TABLES = {
     "lookup-table": lookup_table,
     "lookup-contexts": lookup_contexts,
     "context-oracle": context_oracle,
+    "identify-contexts": identify_contexts,
     "learning-pilots": learning_pilots,
     "objective-mismatch": objective_mismatch,
     "exploration-noise": exploration_noise,
@@ -766,6 +790,7 @@ SOURCES = {
     "lookup-table": [LOOKUP],
     "lookup-contexts": [LOOKUP_CONTEXTS],
     "context-oracle": [CONTEXT_ORACLE],
+    "identify-contexts": [IDENTIFY, CONTEXT_ORACLE],
     "learning-pilots": [PILOTS23, LOOKUP],
     "objective-mismatch": [MISMATCH],
     "exploration-noise": [NOISE],

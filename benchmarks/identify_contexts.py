@@ -15,6 +15,10 @@ It never sees the context. At each context of ``agents.evaluation.contexts.CONTE
   the envelope grid) and of the nominal table (on the 0.05 Hz points between), against the best of the passive optimum's mass and its two neighbours on
   ``MASS_GRID`` run on that shifted grid (1 ms env, ``actuation="passive"``);
 * the estimate at every frequency (info ``context_estimate``) against the true context;
+* at ``--held-out`` further contexts drawn inside the envelope (scrambled Sobol, seed
+  ``HELD_OUT_SEED``, none of the estimator's), on the envelope grid, against the best passive
+  mass found in time there: masses of ``MASS_GRID`` around the load rule's guess
+  (0.2 kg x (A / 120 N/m)(0.3 / mu)), walked until the best has a worse one on each side;
 * beside it, from the same summary and ``benchmarks/results_lookup_contexts.json`` (not
   recomputed): the nominal table blind to the context, the SAC default's IQM.
 """
@@ -34,6 +38,8 @@ ENVELOPE = ROOT / "docs" / "results" / "envelope" / "summary.json"
 LOOKUP_CONTEXTS = ROOT / "benchmarks" / "results_lookup_contexts.json"
 #: the second frequency grid: the envelope grid moved by a quarter of its finest step
 SHIFT_HZ = 0.025
+#: the Sobol seed of the held-out contexts (the estimator's are 11 and 12)
+HELD_OUT_SEED = 7
 
 
 def _identify(ctx: dict, freqs, in_band) -> dict:
@@ -71,6 +77,44 @@ def _passive_best(ctx: dict, mass: float, freqs, in_band) -> dict:
     return {"mass_kg": best, "band_peak_m": peaks[best], "band_peak_by_mass_m": {f"{m:g}": v for m, v in peaks.items()}}
 
 
+def _passive_walk(ctx: dict, freqs, in_band) -> dict:
+    """The best passive mass of ``MASS_GRID`` at ``ctx`` in time: from the load rule's guess, step
+    toward the better neighbour until the best has a worse (or no) neighbour on each side."""
+    from agents.evaluation import EvalSettings
+    from agents.evaluation.contexts import MASS_GRID
+    from agents.evaluation.rollouts import evaluate_passive
+
+    grid = np.array(MASS_GRID)
+    guess = 0.2 * (ctx["excitation_amplitude"] / 120.0) * (0.3 / ctx["friction_coefficient"])
+    peaks: dict[int, float] = {}
+
+    def peak(j: int) -> float:
+        if j not in peaks:
+            peaks[j] = float(evaluate_passive(float(grid[j]), freqs, in_band, EvalSettings(),
+                                              {"contexts": ctx}).band_peak)
+        return peaks[j]
+
+    j = int(np.argmin(np.abs(np.log(grid / guess))))
+    while True:
+        nb = [k for k in (j - 1, j + 1) if 0 <= k < grid.size]
+        best = min(nb, key=peak)
+        if peak(best) >= peak(j):
+            break
+        j = best
+    return {"mass_kg": float(grid[j]), "band_peak_m": peaks[j],
+            "band_peak_by_mass_m": {f"{grid[k]:g}": v for k, v in sorted(peaks.items())},
+            "at_grid_edge": j in (0, grid.size - 1)}
+
+
+def _held_out(ctx: dict) -> dict:
+    from agents.evaluation.contexts import context_frequency_grid
+
+    f, b = context_frequency_grid()
+    r = {"context": ctx, "identifying": _identify(ctx, f, b), "passive": _passive_walk(ctx, f, b)}
+    r["vs_passive_optimum_pct"] = 100.0 * (r["identifying"]["band_peak_m"] / r["passive"]["band_peak_m"] - 1.0)
+    return r
+
+
 def _context(args) -> dict:
     ctx, mass = args
     from agents.evaluation.contexts import context_frequency_grid
@@ -84,7 +128,11 @@ def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=(__doc__ or "").strip().splitlines()[0])
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_identify_contexts.json"))
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--held-out", type=int, default=16, help="contexts drawn inside the envelope (default: %(default)s)")
     args = ap.parse_args(argv)
+    if args.held_out < 0:
+        ap.error(f"--held-out={args.held_out} must be >= 0")
+    from agents.context_estimator import sample_contexts
     from agents.evaluation.context_report import context_entry
     from agents.evaluation.contexts import CONTEXT_GRID
 
@@ -92,9 +140,11 @@ def main(argv=None) -> dict:
     committed = json.loads(ENVELOPE.read_text())["contexts"]
     lookup = json.loads(LOOKUP_CONTEXTS.read_text())["contexts"]
     entries = [context_entry(committed, c) for c, _ in CONTEXT_GRID]
+    held = sample_contexts(args.held_out, HELD_OUT_SEED) if args.held_out else []
     with ProcessPoolExecutor(args.workers) as ex:
         found = list(ex.map(_context, [(c, e["passive_optimum_kg"]) for (c, _), e in zip(CONTEXT_GRID, entries)]))
-    out = {"shift_hz": SHIFT_HZ, "contexts": []}
+        held_rows = list(ex.map(_held_out, held))
+    out = {"shift_hz": SHIFT_HZ, "contexts": [], "held_out": held_rows, "held_out_seed": HELD_OUT_SEED}
     for (ctx, split), e, r in zip(CONTEXT_GRID, entries, found):
         ref = e["passive_optimum_band_peak_m"]
         sref = r["shifted_passive"]["band_peak_m"]
@@ -122,6 +172,15 @@ def main(argv=None) -> dict:
         out[f"{split}_worst_pct"] = float(np.max([r["vs_passive_optimum_pct"] for r in rows]))
         out[f"{split}_shifted_mean_pct"] = float(np.mean([r["shifted_vs_passive_optimum_pct"] for r in rows]))
         out[f"{split}_shifted_worst_pct"] = float(np.max([r["shifted_vs_passive_optimum_pct"] for r in rows]))
+    for r in held_rows:
+        c = r["context"]
+        print(f"held out      A {c['excitation_amplitude']:.0f}, mu {c['friction_coefficient']:.3f}, k "
+              f"{c['contact_stiffness']:.2e}: {r['vs_passive_optimum_pct']:+.1f} % (passive optimum "
+              f"{r['passive']['mass_kg']:g} kg)", flush=True)
+    if held_rows:
+        v = [r["vs_passive_optimum_pct"] for r in held_rows]
+        out["held_out_mean_pct"], out["held_out_worst_pct"] = float(np.mean(v)), float(np.max(v))
+        print(f"held out: mean {out['held_out_mean_pct']:+.1f} %, worst {out['held_out_worst_pct']:+.1f} %")
     out["wall_time_s"] = round(time.time() - t0, 1)
     Path(args.out).write_text(json.dumps(out, indent=1))
     print(f"interpolation: mean {out['interpolation_mean_pct']:+.1f} %, worst {out['interpolation_worst_pct']:+.1f} %; "

@@ -39,6 +39,9 @@ the commands); its name says which:
   action is one number, the gain on the nominal table and its ceiling (the table alone is its
   action 1); ``gaineffort_envelope_seed*``: the same with ``effort_weight=1``, a cost on the
   change of the played action from cycle to cycle;
+* ``rplmax_identify_envelope_seed*``: the same residual policy and reward on the identifying table
+  (``feedforward="identify_lookup"``: the agent's action is ignored during its 8 probe cycles);
+  "the table alone" is that table (``benchmarks/results_identify_contexts.json``);
 * ``tqc_nominal_seed*``: TQC (sb3-contrib, ``agents/hyperparams/tqc.yml``) in place of SAC on
   the nominal-only variant: distributional critics whose target drops the top quantiles
   (issue 23's other candidate).
@@ -78,6 +81,7 @@ sys.path.insert(0, str(ROOT))
 ENVELOPE = ROOT / "docs" / "results" / "envelope" / "summary.json"
 NOMINAL = ROOT / "docs" / "results" / "summary.json"
 LOOKUP_CONTEXTS = ROOT / "benchmarks" / "results_lookup_contexts.json"
+IDENTIFY = ROOT / "benchmarks" / "results_identify_contexts.json"
 
 
 def _config(path) -> dict:
@@ -92,8 +96,23 @@ def _plain_dir(cfg: dict) -> Path:
 
 def _table_column(cfg: dict) -> str:
     """The column of ``results_lookup_contexts.json`` that is the run's table alone: the level-adaptive
-    table for a residual on it, else the nominal table."""
+    table for a residual on it, else the nominal table (the identifying table: ``_table_alone_pct``)."""
     return "adaptive_table" if cfg["env_kwargs"].get("feedforward") == "adaptive_lookup" else "nominal_table"
+
+
+def _table_feedforward(cfg: dict) -> str:
+    """The ``feedforward`` whose zero action is the run's table alone."""
+    ff = cfg["env_kwargs"].get("feedforward")
+    return ff if ff in ("adaptive_lookup", "identify_lookup") else "lookup"
+
+
+def _table_alone_pct(cfg: dict, lookup: list, identify: list, ctx: dict) -> float:
+    """The run's table alone at ``ctx``, against that context's passive optimum."""
+    from agents.evaluation.context_report import context_entry
+
+    if _table_feedforward(cfg) == "identify_lookup":
+        return context_entry(identify, ctx)["vs_passive_optimum_pct"]
+    return context_entry(lookup, ctx)[_table_column(cfg)]["vs_passive_optimum_pct"]
 
 
 def _context_peak(args) -> tuple[str, int, float]:
@@ -141,8 +160,7 @@ def _returns(path: str) -> tuple[str, dict]:
 
     zero = ConstantPolicy(np.zeros(venv(plain).action_space.shape[0]))
     return path, {"passive": passive_eval_return(env_id, plain, venv(plain), 8),
-                  "table": mean_return(zero, {**plain, "feedforward": "adaptive_lookup" if _table_column(cfg) ==
-                                              "adaptive_table" else "lookup"}),
+                  "table": mean_return(zero, {**plain, "feedforward": _table_feedforward(cfg)}),
                   "model": mean_return(training.algo_class(cfg["algo"]).load(path, device="cpu"), kw),
                   "plain_run": mean_return(SAC.load(str(_plain_dir(cfg) / "model.zip"), device="cpu"), plain)}
 
@@ -162,6 +180,7 @@ def main(argv=None) -> dict:
         raise SystemExit(f"error: no */model.zip under --runs {args.runs}")
     envelope = json.loads(ENVELOPE.read_text())["contexts"]
     lookup = json.loads(LOOKUP_CONTEXTS.read_text())["contexts"]
+    identify = json.loads(IDENTIFY.read_text())["contexts"] if IDENTIFY.exists() else []
     nominal_rows = {c["name"]: c for c in json.loads(NOMINAL.read_text())["controllers"]}
     nominal_ref = nominal_rows["passive_optimum"]["band_peak_tip_amplitude_m"]
     ctx_runs = [p for p in paths if _config(p)["env_kwargs"].get("contexts")]
@@ -191,7 +210,7 @@ def main(argv=None) -> dict:
                 same_seed = {x["name"]: x for x in e["rows"]}[f"sac_seed{cfg['seed']}"]
                 rows.append({"context": cx, "split": split, "band_peak_m": peak,
                              "vs_passive_optimum_pct": 100.0 * (peak / e["passive_optimum_band_peak_m"] - 1.0),
-                             "table_alone_pct": context_entry(lookup, cx)[_table_column(cfg)]["vs_passive_optimum_pct"],
+                             "table_alone_pct": _table_alone_pct(cfg, lookup, identify, cx),
                              "default_same_seed_pct": same_seed["vs_passive_optimum_pct"]})
             r["contexts"] = rows
             interp = [x for x in rows if x["split"] == "interpolation"]

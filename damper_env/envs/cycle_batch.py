@@ -218,6 +218,11 @@ class CycleBatch:
         if self.identifying:
             known = self.ff_table[rows] >= 0
             ff[known] = self.ff_action[rows[known]]
+            # the probe: until an env in the estimator's band has identified, its action is ignored,
+            # so that the estimator sees the response to the nominal table it was trained on
+            probing = (self.cycle[rows] <= ID_CYCLES) & self.feedforward.in_band(self.frequency[rows])
+            if probing.any():
+                a = np.where(probing[:, None], 0.0, a)
         if self.learned_gain:  # the agent's one number is the gain; nothing is added
             self.ff_gain[rows] = gain_for_action(a[:, 0])
             a = np.zeros_like(ff)

@@ -80,6 +80,24 @@ def test_it_plays_the_nominal_table_bit_for_bit_until_it_has_identified():
     assert i2["load_command_history"].max() <= i2["feedforward_gain"] * ident.unwrapped.batch.sim.max_load * (1 + 1e-12)
 
 
+def test_the_agent_action_is_ignored_while_it_probes():
+    """During the ID_CYCLES probe decisions the agent's residual is not played (the estimator needs
+    the nominal table's response); from the next decision on it is."""
+    kw = dict(excitation_frequency=23.2, contexts=HELD_OUT[0], feedforward="identify_lookup")
+    zero, busy = gym.make(CYCLE_ENV_ID, **kw), gym.make(CYCLE_ENV_ID, **kw)
+    zero.reset(seed=2)
+    busy.reset(seed=2)
+    a = np.full(busy.action_space.shape, 0.3, np.float32)
+    for _ in range(ID_CYCLES):
+        o1, *_, i1 = zero.step(0 * a)
+        o2, *_, i2 = busy.step(a)
+        np.testing.assert_array_equal(o1, o2)
+    assert i1["context_estimate"] == i2["context_estimate"]
+    o1, *_ = zero.step(0 * a)
+    o2, *_ = busy.step(a)
+    assert not np.array_equal(o1, o2)
+
+
 def test_the_library_choice_and_its_gain():
     """The nearest table in (mu, stiffness), scaled down to the estimated level; a table built below
     the level is not scaled up (the gain is at most 1)."""
