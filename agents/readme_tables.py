@@ -493,13 +493,24 @@ def identify_contexts() -> str:
                      f"{num(100 * err['excitation_amplitude_rel'], 1)} %, {num(err['friction_coefficient_abs'], 3)}, "
                      f"{num(100 * err['contact_stiffness_rel'], 1)} %",
                      bold(pct(e["vs_passive_optimum_pct"]), e["split"] == "interpolation"),
-                     pct(e["shifted_vs_passive_optimum_pct"]), pct(e["nominal_table_pct"]),
-                     "–" if o is None else pct(o["context_aware_oracle_pct"]), pct(e["sac_iqm_pct"])])
+                     pct(e["shifted_vs_passive_optimum_pct"]), pct(e["vs_fixed_design_pct"]),
+                     f"{num(e['grid']['band_peak_root_stress_pa'] / 1e6, 1)} / "
+                     f"{num(e['passive_optimum_root_stress_pa'] / 1e6, 1)}",
+                     pct(e["nominal_table_pct"]), "–" if o is None else pct(o["context_aware_oracle_pct"]),
+                     pct(e["sac_iqm_pct"])])
     for split in ("interpolation", "extrapolation"):
-        rows.append([f"{split} mean (worst)", "", "", f"{pct(d[f'{split}_mean_pct'])} ({pct(d[f'{split}_worst_pct'])})",
-                     f"{pct(d[f'{split}_shifted_mean_pct'])} ({pct(d[f'{split}_shifted_worst_pct'])})", "", "", ""])
+        rows.append([f"{split}: mean (worst)", "", "", f"{pct(d[f'{split}_mean_pct'])} ({pct(d[f'{split}_worst_pct'])})",
+                     f"{pct(d[f'{split}_shifted_mean_pct'])} ({pct(d[f'{split}_shifted_worst_pct'])})",
+                     pct(d[f"{split}_vs_fixed_design_mean_pct"]), "", "", "", ""])
+    if d.get("held_out"):
+        rows.append([f"{len(d['held_out'])} held-out contexts inside the envelope: mean (worst)", "", "",
+                     f"{pct(d['held_out_mean_pct'])} ({pct(d['held_out_worst_pct'])})", "",
+                     pct(d["held_out_vs_fixed_design_mean_pct"]), "", "", "", ""])
     return table(["split", "context", "largest error of its estimate over the 20 frequencies: level, μ, stiffness",
-                  "identifying table (blind), envelope grid", f"the same, grid shifted by {d['shift_hz']:g} Hz",
+                  "identifying table (blind), vs the passive optimum there",
+                  f"the same, grid shifted by {d['shift_hz']:g} Hz",
+                  f"identifying table vs the fixed design ({d['fixed_design_kg']:.3g} kg)",
+                  "its band-peak root stress / the passive optimum's (MPa)",
                   "nominal table, blind", "optimal schedule for the context (oracle)", "SAC default, IQM"], rows)
 
 

@@ -15,6 +15,8 @@ It never sees the context. At each context of ``agents.evaluation.contexts.CONTE
   the envelope grid) and of the nominal table (on the 0.05 Hz points between), against the best of the passive optimum's mass and its two neighbours on
   ``MASS_GRID`` run on that shifted grid (1 ms env, ``actuation="passive"``);
 * the estimate at every frequency (info ``context_estimate``) against the true context;
+* against the envelope's best fixed passive design (``summary.json``'s ``envelope.fixed_design_kg``,
+  at the grid's contexts its committed band peak, at the held-out ones run here);
 * at ``--held-out`` further contexts drawn inside the envelope (scrambled Sobol, seed
   ``HELD_OUT_SEED``, none of the estimator's), on the envelope grid, against the best passive
   mass found in time there: masses of ``MASS_GRID`` around the load rule's guess
@@ -60,7 +62,8 @@ def _identify(ctx: dict, freqs, in_band) -> dict:
     for _ in range(ID_CYCLES):
         *_, info = venv.step(np.zeros((n, 5)))
     est = info["context_estimate"]
-    return {"band_peak_m": float(fr.band_peak), "tip_amplitude_m": np.asarray(fr.tip_amplitude, float).tolist(),
+    return {"band_peak_m": float(fr.band_peak), "band_peak_root_stress_pa": float(fr.band_peak_stress),
+            "tip_amplitude_m": np.asarray(fr.tip_amplitude, float).tolist(),
             "estimate": {k: est[:, i].tolist() for i, k in enumerate(ESTIMATED_CONTEXT)},
             "table": info["feedforward_table"].tolist(), "gain": info["feedforward_gain"].tolist()}
 
@@ -106,12 +109,19 @@ def _passive_walk(ctx: dict, freqs, in_band) -> dict:
             "at_grid_edge": j in (0, grid.size - 1)}
 
 
-def _held_out(ctx: dict) -> dict:
+def _held_out(args) -> dict:
+    ctx, fixed_kg = args
     from agents.evaluation.contexts import context_frequency_grid
 
     f, b = context_frequency_grid()
+    from agents.evaluation import EvalSettings
+    from agents.evaluation.rollouts import evaluate_passive
+
     r = {"context": ctx, "identifying": _identify(ctx, f, b), "passive": _passive_walk(ctx, f, b)}
+    r["fixed_design_band_peak_m"] = float(evaluate_passive(fixed_kg, f, b, EvalSettings(),
+                                                           {"contexts": ctx}).band_peak)
     r["vs_passive_optimum_pct"] = 100.0 * (r["identifying"]["band_peak_m"] / r["passive"]["band_peak_m"] - 1.0)
+    r["vs_fixed_design_pct"] = 100.0 * (r["identifying"]["band_peak_m"] / r["fixed_design_band_peak_m"] - 1.0)
     return r
 
 
@@ -137,14 +147,17 @@ def main(argv=None) -> dict:
     from agents.evaluation.contexts import CONTEXT_GRID
 
     t0 = time.time()
-    committed = json.loads(ENVELOPE.read_text())["contexts"]
+    summary = json.loads(ENVELOPE.read_text())
+    committed = summary["contexts"]
+    fixed_kg = float(summary["envelope"]["fixed_design_kg"])
     lookup = json.loads(LOOKUP_CONTEXTS.read_text())["contexts"]
     entries = [context_entry(committed, c) for c, _ in CONTEXT_GRID]
     held = sample_contexts(args.held_out, HELD_OUT_SEED) if args.held_out else []
     with ProcessPoolExecutor(args.workers) as ex:
         found = list(ex.map(_context, [(c, e["passive_optimum_kg"]) for (c, _), e in zip(CONTEXT_GRID, entries)]))
-        held_rows = list(ex.map(_held_out, held))
-    out = {"shift_hz": SHIFT_HZ, "contexts": [], "held_out": held_rows, "held_out_seed": HELD_OUT_SEED}
+        held_rows = list(ex.map(_held_out, [(c, fixed_kg) for c in held]))
+    out = {"shift_hz": SHIFT_HZ, "fixed_design_kg": fixed_kg, "contexts": [], "held_out": held_rows,
+           "held_out_seed": HELD_OUT_SEED}
     for (ctx, split), e, r in zip(CONTEXT_GRID, entries, found):
         ref = e["passive_optimum_band_peak_m"]
         sref = r["shifted_passive"]["band_peak_m"]
@@ -155,8 +168,11 @@ def main(argv=None) -> dict:
                                                               ctx["friction_coefficient"]))),
                "contact_stiffness_rel": float(np.max(np.abs(np.array(est["contact_stiffness"]) /
                                                           ctx["contact_stiffness"] - 1)))}
+        opt_row = {x["name"]: x for x in e["rows"]}["passive_optimum"]
         r.update(context=ctx, split=split, passive_optimum_band_peak_m=ref,
+                 passive_optimum_root_stress_pa=opt_row["band_peak_stress_pa"],
                  vs_passive_optimum_pct=100.0 * (r["grid"]["band_peak_m"] / ref - 1.0),
+                 vs_fixed_design_pct=100.0 * (r["grid"]["band_peak_m"] / e["fixed_design_band_peak_m"] - 1.0),
                  shifted_vs_passive_optimum_pct=100.0 * (r["shifted"]["band_peak_m"] / sref - 1.0),
                  largest_estimate_error=err,
                  nominal_table_pct=context_entry(lookup, ctx)["nominal_table"]["vs_passive_optimum_pct"],
@@ -172,6 +188,7 @@ def main(argv=None) -> dict:
         out[f"{split}_worst_pct"] = float(np.max([r["vs_passive_optimum_pct"] for r in rows]))
         out[f"{split}_shifted_mean_pct"] = float(np.mean([r["shifted_vs_passive_optimum_pct"] for r in rows]))
         out[f"{split}_shifted_worst_pct"] = float(np.max([r["shifted_vs_passive_optimum_pct"] for r in rows]))
+        out[f"{split}_vs_fixed_design_mean_pct"] = float(np.mean([r["vs_fixed_design_pct"] for r in rows]))
     for r in held_rows:
         c = r["context"]
         print(f"held out      A {c['excitation_amplitude']:.0f}, mu {c['friction_coefficient']:.3f}, k "
@@ -180,6 +197,7 @@ def main(argv=None) -> dict:
     if held_rows:
         v = [r["vs_passive_optimum_pct"] for r in held_rows]
         out["held_out_mean_pct"], out["held_out_worst_pct"] = float(np.mean(v)), float(np.max(v))
+        out["held_out_vs_fixed_design_mean_pct"] = float(np.mean([r["vs_fixed_design_pct"] for r in held_rows]))
         print(f"held out: mean {out['held_out_mean_pct']:+.1f} %, worst {out['held_out_worst_pct']:+.1f} %")
     out["wall_time_s"] = round(time.time() - t0, 1)
     Path(args.out).write_text(json.dumps(out, indent=1))
