@@ -531,6 +531,8 @@ def learning_pilots() -> str:
              "rplmax_residual_envelope": "residual on the table, started at it, critic first, reward_blades=\"max\", "
                                          "across the envelope (asymmetric critic)",
              "rplmax_adaptive_envelope": "the same on the level-adaptive table (\"the table alone\": that table)",
+             "rplmax_identify_envelope": "the same on the identifying table (\"the table alone\": that table; the "
+                                         "action is ignored in its 8 probe cycles)",
              "gain_envelope": "the action is the table's gain (feedforward=\"gain_lookup\"), across the envelope "
                               "(the default's configuration otherwise)",
              "gaineffort_envelope": "the same with effort_weight=1 (a cost on the change of the played action)",
@@ -802,7 +804,7 @@ SOURCES = {
     "lookup-contexts": [LOOKUP_CONTEXTS],
     "context-oracle": [CONTEXT_ORACLE],
     "identify-contexts": [IDENTIFY, CONTEXT_ORACLE],
-    "learning-pilots": [PILOTS23, LOOKUP],
+    "learning-pilots": [PILOTS23, LOOKUP, IDENTIFY],
     "objective-mismatch": [MISMATCH],
     "exploration-noise": [NOISE],
     "evaluate-screen": [SCREEN],
