@@ -150,7 +150,7 @@ def _returns(path: str) -> tuple[str, dict]:
     torch.set_num_threads(1)
     cfg = _config(path)
     kw, env_id, seed = cfg["env_kwargs"], cfg["env_id"], cfg["seed"] + training.EVAL_SEED_OFFSET
-    plain = {k: v for k, v in kw.items() if k != "feedforward"}
+    plain = {k: v for k, v in kw.items() if k not in ("feedforward", "residual_scale")}
 
     def venv(kwargs):
         return training.make_envs(2, seed, kwargs, "native", evaluation=True, env_id=env_id)[0]

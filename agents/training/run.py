@@ -221,7 +221,7 @@ class TrainingRun:
         played in the same evaluation episodes of the env without the table."""
         kwargs = self.env_kwargs
         if kwargs.get("feedforward") is not None:
-            kwargs = {k: v for k, v in kwargs.items() if k != "feedforward"}
+            kwargs = {k: v for k, v in kwargs.items() if k not in ("feedforward", "residual_scale")}
             eval_env, _ = make_envs(2, self.seed + EVAL_SEED_OFFSET, kwargs, self.vec_env, evaluation=True,
                                     env_id=self.env_id)
         return passive_eval_return(self.env_id, kwargs, eval_env, self.eval_episodes)

@@ -15,6 +15,7 @@ from gymnasium import spaces
 
 from ..physics import core
 from ..physics.fields import MEAS
+from ..physics.params import check_real
 from ..physics.stress import STRESS_REF, root_dofs, root_stress_coefficients
 from .actions import action_for_load, load_for_action
 from .config import OBS_BOUND, PLATFORM_REF, TIP_REF, EnvConfig
@@ -102,7 +103,7 @@ class CycleBatch:
     model, then one for the features), and the arrays below hold each env's last cycle."""
 
     def __init__(self, cfg: EnvConfig, n_env: int, harmonics: int, effort_weight: float, stress_weight: float,
-                 level_normalized: bool, feedforward=None, reward_blades: str = "sum"):
+                 level_normalized: bool, feedforward=None, reward_blades: str = "sum", residual_scale: float = 1.0):
         self.cfg = cfg
         self.n_env = n_env
         self.harmonics = harmonics
@@ -164,6 +165,11 @@ class CycleBatch:
         if self.adaptive and level_normalized:
             raise ValueError(f"feedforward={feedforward!r} scales the loads by its own gain; it takes "
                              "level_normalized=False (got True)")
+        #: the residual's bound: the played action is clip(table + residual_scale * action)
+        self.residual_scale = check_real("residual_scale", residual_scale, 0.0, 1.0, high_open=False)
+        if self.residual_scale != 1.0 and (self.feedforward is None or self.learned_gain):
+            raise ValueError(f"residual_scale={residual_scale!r} bounds a residual on a feedforward table; it takes "
+                             f"1.0 with feedforward={feedforward!r}, whose action is not a residual")
         self.ff_gain = np.ones(n)
         self.ff_level = np.ones(n)  # the last level estimate
         self.ff_amplitude = np.zeros((n, LEVEL_AVERAGE))
@@ -229,6 +235,8 @@ class CycleBatch:
         if self.adaptive or self.identifying:
             ff = scaled_actions(ff, self.ff_gain[rows])
             self.clip_load[rows] = self.ff_gain[rows] * self.sim.max_load
+        if self.residual_scale != 1.0:
+            a = self.residual_scale * a
         return np.clip(ff + a, -1.0, 1.0)
 
     def passive_action(self, i: int = 0) -> np.ndarray:

@@ -93,8 +93,9 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     nominal point's ``optimal_periodic_schedule`` table at 30 frequencies, which the
     ``optimal_schedule_table`` row plays) the action is a residual: each decision plays
     ``clip(table action at the nearest table frequency + action, -1, 1)``, so the zero
-    action plays the table (``damper_env.envs.feedforward``). The observation's previous
-    action is the one played.
+    action plays the table (``damper_env.envs.feedforward``). ``residual_scale`` s in (0, 1]
+    bounds the residual: each decision plays ``clip(table action + s clip(action, -1, 1), -1, 1)``
+    (s = 1, the default, is the plain sum). The observation's previous action is the one played.
 
     ## Observation Space
     ``Box(low, high, (17,), float32)`` for H = 2 (``13 + 2 H`` in general). All harmonic
@@ -204,7 +205,8 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     ``harmonics`` (1, 2 or 3; default 2), ``effort_weight`` (>= 0, default 0),
     ``stress_weight`` (>= 0, default 0), ``level_normalized`` (a bool, default False; see
     Observation Space), ``feedforward`` (None, ``"lookup"`` or a dict {frequency Hz:
-    {"mean": N, "cos": [N, ...], "sin": [N, ...]}}; see Action Space), the 1 ms env's
+    {"mean": N, "cos": [N, ...], "sin": [N, ...]}}; see Action Space), ``residual_scale`` (in
+    (0, 1], default 1; only with a ``feedforward`` table), the 1 ms env's
     ``contexts``, ``observe_context``, ``reward_blades`` (``"sum"`` or ``"max"``, see
     Rewards) and
     ``reward_normalization`` (with ``"excitation"`` the vibration and stress terms are
@@ -240,6 +242,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         level_normalized: bool = False,
         feedforward=None,
         reward_blades: str = "sum",
+        residual_scale: float = 1.0,
         render_mode: str | None = None,
     ):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -260,7 +263,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
             check_real("excitation_frequency", excitation_frequency, MIN_FREQUENCY, None, low_open=False)
         self.render_mode = render_mode
         self.batch = CycleBatch(self.cfg, 1, self.harmonics, self.effort_weight, self.stress_weight,
-                                self.level_normalized, feedforward, self.reward_blades)
+                                self.level_normalized, feedforward, self.reward_blades, residual_scale)
         self.sim = self.batch.sim
         self.frequency_band = self.cfg.frequency_band
         self.action_space = spaces.Box(-1.0, 1.0, shape=(self.batch.n_agent,), dtype=np.float32)

@@ -294,3 +294,30 @@ def test_checker_is_clean_with_gain_lookup():
     venv.reset(seed=0)
     _, r, *_ = venv.step(np.zeros((3, 1), np.float32))
     assert r.shape == (3,)
+
+
+def test_residual_scale_bounds_the_residual():
+    """residual_scale s plays clip(table + s a): the same as the plain residual s a (s = 1/4 and a
+    float32 action: s a is exact), bit for bit."""
+    kw = dict(excitation_frequency=23.45, warmup=WARM, feedforward="lookup")
+    scaled, plain = gym.make(CYCLE_ENV_ID, residual_scale=0.25, **kw), gym.make(CYCLE_ENV_ID, **kw)
+    scaled.reset(seed=1)
+    plain.reset(seed=1)
+    a = np.random.default_rng(0).uniform(-1, 1, (5, 5)).astype(np.float32)
+    for x in a:
+        o1, r1, *_ = scaled.step(x)
+        o2, r2, *_ = plain.step(0.25 * x)
+        np.testing.assert_array_equal(o1, o2)
+        assert r1 == r2
+
+
+@pytest.mark.parametrize("kw, match", [
+    ({"residual_scale": 0.5}, r"residual_scale=0.5 bounds a residual on a feedforward table.*feedforward=None"),
+    ({"residual_scale": 0.5, "feedforward": "gain_lookup"}, r"feedforward='gain_lookup', whose action is not a"),
+    ({"residual_scale": 0.0, "feedforward": "lookup"}, r"residual_scale=0.0 is outside the allowed range \(0.0, 1.0\]"),
+    ({"residual_scale": 1.5, "feedforward": "lookup"}, r"residual_scale=1.5 is outside the allowed range"),
+    ({"residual_scale": "0.5", "feedforward": "lookup"}, r"residual_scale='0.5' is a str, not a real number"),
+])
+def test_residual_scale_refuses_bad_values(kw, match):
+    with pytest.raises(ValueError, match=match):
+        gym.make(CYCLE_ENV_ID, **kw)

@@ -105,9 +105,11 @@ def test_the_library_choice_and_its_gain():
     ff = env.batch.feedforward
     assert isinstance(ff, ContextIdentifyingTable)
     ctxs = ff.library_contexts
-    for j, c in enumerate(ctxs):
+    for c in ctxs:  # half a table's level: that table, or one of the same mu and stiffness above the level
         half = (0.5 * c["excitation_amplitude"], c["friction_coefficient"], c["contact_stiffness"])
-        assert ff.choose(half) == (j, pytest.approx(0.5))
+        j, g = ff.choose(half)
+        assert (ctxs[j]["friction_coefficient"], ctxs[j]["contact_stiffness"]) == half[1:]
+        assert ctxs[j]["excitation_amplitude"] >= half[0] and g == pytest.approx(half[0] / ctxs[j]["excitation_amplitude"])
     top = max(c["excitation_amplitude"] for c in ctxs)
     j, g = ff.choose((1.2 * top, ctxs[0]["friction_coefficient"], ctxs[0]["contact_stiffness"]))
     assert g == 1.0 and ctxs[j]["excitation_amplitude"] == top
