@@ -533,6 +533,8 @@ def learning_pilots() -> str:
              "rplmax_adaptive_envelope": "the same on the level-adaptive table (\"the table alone\": that table)",
              "rplmax_identify_envelope": "the same on the identifying table (\"the table alone\": that table; the "
                                          "action is ignored in its 8 probe cycles)",
+             "rplmaxrs1_identify_envelope": "the same with the residual bounded, residual_scale=0.1",
+             "rplmaxrs03_identify_envelope": "the same with the residual bounded, residual_scale=0.03",
              "gain_envelope": "the action is the table's gain (feedforward=\"gain_lookup\"), across the envelope "
                               "(the default's configuration otherwise)",
              "gaineffort_envelope": "the same with effort_weight=1 (a cost on the change of the played action)",

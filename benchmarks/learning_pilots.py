@@ -42,6 +42,8 @@ the commands); its name says which:
 * ``rplmax_identify_envelope_seed*``: the same residual policy and reward on the identifying table
   (``feedforward="identify_lookup"``: the agent's action is ignored during its 8 probe cycles);
   "the table alone" is that table (``benchmarks/results_identify_contexts.json``);
+  ``rplmaxrs1_identify_envelope_seed*`` and ``rplmaxrs03_identify_envelope_seed*``: the same with
+  the residual bounded (``residual_scale=0.1`` and ``0.03``);
 * ``tqc_nominal_seed*``: TQC (sb3-contrib, ``agents/hyperparams/tqc.yml``) in place of SAC on
   the nominal-only variant: distributional critics whose target drops the top quantiles
   (issue 23's other candidate).
