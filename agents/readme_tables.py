@@ -95,6 +95,7 @@ LOOKUP_CONTEXTS = "benchmarks/results_lookup_contexts.json"
 GAIN_ORACLE = "benchmarks/results_gain_oracle.json"
 CONTEXT_ORACLE = "benchmarks/results_context_oracle.json"
 IDENTIFY = "benchmarks/results_identify_contexts.json"
+BOUNDED = "benchmarks/results_bounded_residual.json"
 SCREEN = "benchmarks/results_evaluate_screen.json"
 ENVELOPE = "docs/results/envelope/summary.json"
 ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
@@ -514,6 +515,31 @@ def identify_contexts() -> str:
                   "nominal table, blind", "optimal schedule for the context (oracle)", "SAC default, IQM"], rows)
 
 
+def bounded_residual() -> str:
+    d = load(BOUNDED)
+    rows = []
+    for e in d["contexts"]:
+        c, v = e["context"], e["vs_passive_optimum_pct"]
+        rows.append([e["split"], f"{c['excitation_amplitude']:g} N/m, μ {c['friction_coefficient']:g}, "
+                     f"k {c['contact_stiffness'] / 1e8:g}e8",
+                     bold(f"{pct(v['iqm'])} [{num(v['ci95'][0], 1, True)}, {num(v['ci95'][1], 1, True)}]",
+                          e["split"] == "interpolation"),
+                     pct(v["worst"]), "yes" if e["every_seed_beats_the_passive_optimum"] else "no",
+                     pct(e["vs_fixed_design_pct"]["iqm"]), pct(e["table_alone_pct"]), pct(e["sac_default_iqm_pct"])])
+    for split in ("interpolation", "extrapolation"):
+        m = d[split]
+        rows.append([f"{split}: mean of the IQMs (largest)", "", f"{pct(m['mean_iqm_pct'])} ({pct(m['largest_iqm_pct'])})",
+                     pct(m["worst_seed_pct"]), f"{m['contexts_every_seed_beats']} of {m['n']}",
+                     pct(m["mean_iqm_vs_fixed_design_pct"]), "", ""])
+    n = d["nominal_48_frequency_grid"]
+    rows.append(["nominal, evaluate.py's 48 frequencies", "120 N/m, μ 0.3, k 1e8",
+                 f"{pct(n['iqm'])} [{num(n['ci95'][0], 1, True)}, {num(n['ci95'][1], 1, True)}]", pct(n["worst"]),
+                 "", "", "", ""])
+    return table(["split", "context", f"bounded residual, {len(d['seeds'])} seeds: IQM [95 % CI] vs the passive "
+                  "optimum there", "worst seed", "every seed below that optimum", "IQM vs the fixed design",
+                  "identifying table alone (its untrained policy)", "SAC default, IQM"], rows)
+
+
 def learning_pilots() -> str:
     d = load(PILOTS23)
     lookup = load(LOOKUP)["grids"]["evaluation"]["nearest"]["vs_passive_reference_pct"]
@@ -775,6 +801,7 @@ TABLES = {
     "lookup-contexts": lookup_contexts,
     "context-oracle": context_oracle,
     "identify-contexts": identify_contexts,
+    "bounded-residual": bounded_residual,
     "learning-pilots": learning_pilots,
     "objective-mismatch": objective_mismatch,
     "exploration-noise": exploration_noise,
@@ -806,6 +833,7 @@ SOURCES = {
     "lookup-contexts": [LOOKUP_CONTEXTS],
     "context-oracle": [CONTEXT_ORACLE],
     "identify-contexts": [IDENTIFY, CONTEXT_ORACLE],
+    "bounded-residual": [BOUNDED],
     "learning-pilots": [PILOTS23, LOOKUP, IDENTIFY],
     "objective-mismatch": [MISMATCH],
     "exploration-noise": [NOISE],

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 from gymnasium import spaces
@@ -193,14 +194,16 @@ def _settled_start(model: DamperModel, state0: np.ndarray, exc: np.ndarray, n: i
     bit those of a march (the key holds every input's bytes and the model itself)."""
     key = (id(model), n, float(mean_rate), state0.tobytes(), exc.tobytes(), tip_mean.tobytes())
     hit = _SETTLED.get(key)
-    if hit is not None and hit[0] is model:
+    if hit is not None and hit[0]() is model:
         return hit[1].copy(), hit[2].copy()
     row = state0[None].copy()
     tm = tip_mean[None].copy()
     core.advance(model, row, 0.0, exc[None].copy(), n, tip_mean=tm, mean_rate=mean_rate)
     if len(_SETTLED) >= _SETTLED_SIZE:
         del _SETTLED[next(iter(_SETTLED))]
-    _SETTLED[key] = (model, row[0].copy(), tm[0].copy())
+    # the model is held weakly: a strong reference kept every context's step matrices (3.6 MB
+    # each at 6 elements) alive for as long as its entry, up to _SETTLED_SIZE of them
+    _SETTLED[key] = (weakref.ref(model), row[0].copy(), tm[0].copy())
     return row[0], tm[0]
 
 

@@ -434,3 +434,24 @@ def test_settled_start_cache_gives_the_marched_state():
     np.testing.assert_array_equal(marched[0], cached[0])
     np.testing.assert_array_equal(marched[1], cached[1])
     assert len(sim_mod._SETTLED) == 1
+
+
+def test_settled_start_cache_does_not_keep_a_model_alive():
+    """The cache of settled starts holds its model weakly: once nothing else refers to a model
+    (a context's step matrices, 3.6 MB at 6 elements), it is freed. Before, every new context of
+    a training run stayed in memory, up to the cache's 4096 entries."""
+    import gc
+    import weakref
+
+    from damper_env.envs import sim as sim_mod
+    from damper_env.physics import state
+    from damper_env.physics.model import _build_matrices
+    from damper_env.physics.params import ScenarioParams
+
+    model = _build_matrices(ScenarioParams(), 5e-4)  # not through build_model's cache
+    exc = state.excitation_array(23.45, 120.0, 0.0, 0.0, 1)[0]
+    sim_mod._settled_start(model, state.initial_state(model, 0.0, 1)[0], exc, 20, np.zeros(2), 0.01)
+    ref = weakref.ref(model)
+    del model
+    gc.collect()
+    assert ref() is None

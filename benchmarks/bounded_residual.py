@@ -1,0 +1,119 @@
+"""Ten seeds of SAC's bounded residual on the identifying table, across the envelope.
+
+    python train.py --algo sac --seeds 0-9 --hyperparams policy="'ResidualMlpPolicy'" \\
+        policy_kwargs="'dict(initial_std=0.02, actor_delay=5000, actor_hidden_dims=4, net_arch=[64, 64])'" \\
+        target_entropy=-20.0 --env-kwargs feedforward=identify_lookup reward_blades=max residual_scale=0.03
+    python benchmarks/bounded_residual.py [--models docs/results/models_identify_rs03] [--workers 2]
+
+The run is the default's configuration (across the envelope, the asymmetric critic) with the
+action a residual on the identifying table (``feedforward="identify_lookup"``), bounded by
+``residual_scale=0.03``, learned by ``ResidualMlpPolicy`` (started at the zero residual, the
+critic trained alone for the first 5000 gradient steps), target entropy -20 and the
+larger-blade reward. Its untrained networks play the table exactly (the zero residual), so the
+table alone (``benchmarks/results_identify_contexts.json``) is the untrained policy's row.
+
+Each final model (``sac_seed*/model.zip``) is played, with its run's env_kwargs, at every context
+of ``CONTEXT_GRID`` on the envelope grid and at the nominal point on ``evaluate.py``'s 48-frequency
+grid (the 3 s protocol). Its training objective: the mean return on the run's 8 evaluation
+episodes at the first evaluation (the actor still held: the table) and at the end. Against each context's passive optimum and the fixed design from
+``docs/results/envelope/summary.json`` (and the nominal passive optimum of
+``docs/results/summary.json``): the IQM over the seeds with its 95 % bootstrap CI
+(``agents.evaluation.report.iqm_summary``), the per-seed values and the worst seed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+ENVELOPE = ROOT / "docs" / "results" / "envelope" / "summary.json"
+NOMINAL = ROOT / "docs" / "results" / "summary.json"
+IDENTIFY = ROOT / "benchmarks" / "results_identify_contexts.json"
+
+
+def _peak(args) -> tuple[str, int, float]:
+    """(model, context index or -1 for the nominal 48-frequency grid, band peak m)."""
+    from agents.evaluation import EvalSettings
+    from agents.evaluation.contexts import CONTEXT_GRID, context_frequency_grid
+    from agents.evaluation.models import evaluate_model
+    from agents.evaluation.protocol import frequency_grid
+
+    path, c = args
+    if c < 0:
+        f, b = frequency_grid()
+        ctx = {"excitation_amplitude": 120.0, "friction_coefficient": 0.3, "contact_stiffness": 1e8}
+    else:
+        f, b = context_frequency_grid()
+        ctx = CONTEXT_GRID[c][0]
+    return path, c, float(evaluate_model(path, f, b, EvalSettings(), "m", context=ctx).band_peak)
+
+
+def main(argv=None) -> dict:
+    ap = argparse.ArgumentParser(description=(__doc__ or "").strip().splitlines()[0])
+    ap.add_argument("--models", default=str(ROOT / "docs" / "results" / "models_identify_rs03"))
+    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_bounded_residual.json"))
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args(argv)
+    from agents.evaluation.context_report import context_entry
+    from agents.evaluation.contexts import CONTEXT_GRID
+    from agents.evaluation.report import iqm_summary
+
+    t0 = time.time()
+    paths = sorted(str(p) for p in Path(args.models).glob("sac_seed*/model.zip"))
+    if not paths:
+        raise SystemExit(f"error: no sac_seed*/model.zip under --models {args.models}")
+    seeds = [int(Path(p).parent.name.removeprefix("sac_seed")) for p in paths]
+    summary = json.loads(ENVELOPE.read_text())
+    identify = json.loads(IDENTIFY.read_text())["contexts"]
+    nominal_ref = {c["name"]: c for c in json.loads(NOMINAL.read_text())["controllers"]}["passive_optimum"][
+        "band_peak_tip_amplitude_m"]
+    jobs = [(p, c) for p in paths for c in (-1, *range(len(CONTEXT_GRID)))]
+    with ProcessPoolExecutor(args.workers) as ex:
+        peaks = {(p, c): v for p, c, v in ex.map(_peak, jobs)}
+    out = {"models": args.models, "seeds": seeds, "contexts": []}
+    # the training objective: the mean return of the run's 8 evaluation episodes, first while the
+    # actor is held at the zero residual (the table itself) and at the end
+    ev = [np.load(Path(p).parent / "evaluations.npz")["results"].mean(axis=1) for p in paths]
+    out["training_return"] = {"table_per_seed": [float(e[0]) for e in ev], "final_per_seed": [float(e[-1]) for e in ev],
+                              "seeds_above_the_table": int(sum(e[-1] > e[0] for e in ev))}
+    nom = [100.0 * (peaks[(p, -1)] / nominal_ref - 1.0) for p in paths]
+    out["nominal_48_frequency_grid"] = {"per_seed_pct": nom, **iqm_summary(nom)}
+    for c, (ctx, split) in enumerate(CONTEXT_GRID):
+        e = context_entry(summary["contexts"], ctx)
+        v = [100.0 * (peaks[(p, c)] / e["passive_optimum_band_peak_m"] - 1.0) for p in paths]
+        fx = [100.0 * (peaks[(p, c)] / e["fixed_design_band_peak_m"] - 1.0) for p in paths]
+        out["contexts"].append({"context": ctx, "split": split, "per_seed_pct": v,
+                                "vs_passive_optimum_pct": iqm_summary(v), "vs_fixed_design_pct": iqm_summary(fx),
+                                "every_seed_beats_the_passive_optimum": bool(max(v) < 0.0),
+                                "table_alone_pct": context_entry(identify, ctx)["vs_passive_optimum_pct"],
+                                "sac_default_iqm_pct": e["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"]})
+    for split in ("interpolation", "extrapolation"):
+        rows = [r for r in out["contexts"] if r["split"] == split]
+        out[split] = {"mean_iqm_pct": float(np.mean([r["vs_passive_optimum_pct"]["iqm"] for r in rows])),
+                      "largest_iqm_pct": float(max(r["vs_passive_optimum_pct"]["iqm"] for r in rows)),
+                      "mean_iqm_vs_fixed_design_pct": float(np.mean([r["vs_fixed_design_pct"]["iqm"] for r in rows])),
+                      "worst_seed_pct": float(max(max(r["per_seed_pct"]) for r in rows)),
+                      "contexts_every_seed_beats": int(sum(r["every_seed_beats_the_passive_optimum"] for r in rows)),
+                      "n": len(rows)}
+    out["wall_time_s"] = round(time.time() - t0, 1)
+    Path(args.out).write_text(json.dumps(out, indent=1))
+    for r in out["contexts"]:
+        s = r["vs_passive_optimum_pct"]
+        print(f"{r['split']:13s} {r['context']}: IQM {s['iqm']:+.1f} % [{s['ci95'][0]:+.1f}, {s['ci95'][1]:+.1f}], "
+              f"worst {s['worst']:+.1f} % (table {r['table_alone_pct']:+.1f}, SAC default {r['sac_default_iqm_pct']:+.1f})")
+    n = out["nominal_48_frequency_grid"]
+    tr = out["training_return"]
+    print(f"training return: final above the table in {tr['seeds_above_the_table']} of {len(paths)} seeds")
+    print(f"nominal, 48 frequencies: IQM {n['iqm']:+.1f} % [{n['ci95'][0]:+.1f}, {n['ci95'][1]:+.1f}], worst "
+          f"{n['worst']:+.1f} %; interpolation: {out['interpolation']}; wrote {args.out} in {out['wall_time_s']} s")
+    return out
+
+
+if __name__ == "__main__":
+    main()
