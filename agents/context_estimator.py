@@ -130,12 +130,7 @@ def fit(x: np.ndarray, y: np.ndarray, seed: int = 0) -> dict:
 
 def _errors(est: ContextEstimator, x: np.ndarray, y: np.ndarray) -> dict:
     """RMS and largest error of each output on (x, y), in the estimator's units."""
-    z = (x - est.x_mean) / est.x_std
-    for k, (w, b) in enumerate(est.layers):
-        z = z @ w + b
-        if k < len(est.layers) - 1:
-            z = z / (1.0 + np.exp(-z))
-    e = z * est.y_std + est.y_mean - y
+    e = est.outputs(x) - y
     names = ("log_excitation", "friction_coefficient", "log_contact_stiffness")
     return {n: {"rms": float(np.sqrt(np.mean(e[:, i] ** 2))), "max": float(np.abs(e[:, i]).max()),
                 "p95": float(np.quantile(np.abs(e[:, i]), 0.95))} for i, n in enumerate(names)}

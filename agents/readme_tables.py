@@ -484,11 +484,14 @@ def context_oracle() -> str:
 
 def identify_contexts() -> str:
     d = load(IDENTIFY)
-    oracle = {json.dumps(e["context"], sort_keys=True): e for e in load(CONTEXT_ORACLE)["contexts"]}
+    oracle = load(CONTEXT_ORACLE)["contexts"]
     rows = []
     for e in d["contexts"]:
         c, err = e["context"], e["largest_estimate_error"]
-        o = oracle.get(json.dumps(c, sort_keys=True))
+        try:
+            o = context_entry(oracle, c)
+        except KeyError:  # the oracle's tables cover the interpolation contexts only
+            o = None
         rows.append([e["split"], f"{c['excitation_amplitude']:g} N/m, μ {c['friction_coefficient']:g}, "
                      f"k {c['contact_stiffness'] / 1e8:g}e8",
                      f"{num(100 * err['excitation_amplitude_rel'], 1)} %, {num(err['friction_coefficient_abs'], 3)}, "

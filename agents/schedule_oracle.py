@@ -33,7 +33,8 @@ import numpy as np
 from damper_env.envs.feedforward import LIBRARY_DIR, LOOKUP_TABLE_PATH, load_schedule_table
 
 __all__ = ["TABLE_PATH", "LOOKUP_PATH", "LOOKUP_FREQUENCIES", "LIBRARY_CONTEXTS", "hbm_arguments", "load_table",
-           "table_physics", "table_path_for", "table_label", "build_table", "build_library", "main"]
+           "table_physics", "table_path_for", "table_label", "context_env_kwargs", "build_table", "build_library",
+           "main"]
 
 TABLE_PATH = Path(__file__).with_name("optimal_schedules.json")
 #: the same search at frequencies disjoint from the evaluation grid: the table of the
@@ -200,16 +201,20 @@ def table_label(ctx: dict) -> str:
             f"k{ctx['contact_stiffness']:.1e}".replace("e+0", "e"))
 
 
+def context_env_kwargs(ctx: dict) -> dict:
+    """The schedule oracle's env_kwargs of a context (its excitation, mu and stiffness)."""
+    k = ctx["contact_stiffness"]
+    return {"excitation_amplitude": ctx["excitation_amplitude"],
+            "physics": {"damper": {"friction_coefficient": ctx["friction_coefficient"], "normal_stiffness": k,
+                                   "tangential_stiffness": k}}}
+
+
 def _library_table(ctx: dict) -> str:
     from agents.evaluation.contexts import context_frequency_grid
 
-    k = ctx["contact_stiffness"]
-    kw = {"excitation_amplitude": ctx["excitation_amplitude"],
-          "physics": {"damper": {"friction_coefficient": ctx["friction_coefficient"], "normal_stiffness": k,
-                                 "tangential_stiffness": k}}}
     out = LIBRARY_DIR / f"{table_label(ctx)}.json"
     resume = any(LIBRARY_DIR.glob(f"{out.name}.*part*"))
-    t = build_table(kw, [float(f) for f in context_frequency_grid()[0]], 1, out, resume=resume)
+    t = build_table(context_env_kwargs(ctx), [float(f) for f in context_frequency_grid()[0]], 1, out, resume=resume)
     t["context"] = dict(ctx)
     out.write_text(json.dumps(t, indent=1))
     return str(out)

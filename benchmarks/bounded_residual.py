@@ -47,7 +47,7 @@ def _peak(args) -> tuple[str, int, float]:
     path, c = args
     if c < 0:
         f, b = frequency_grid()
-        ctx = {"excitation_amplitude": 120.0, "friction_coefficient": 0.3, "contact_stiffness": 1e8}
+        ctx = next(x for x, split in CONTEXT_GRID if split == "nominal")
     else:
         f, b = context_frequency_grid()
         ctx = CONTEXT_GRID[c][0]

@@ -31,6 +31,7 @@ from agents.evaluation.context_report import context_entry
 from agents.evaluation.contexts import CONTEXT_GRID, context_frequency_grid
 from agents.evaluation.models import evaluate_lookup_table, evaluate_schedule_table
 from agents.schedule_oracle import LOOKUP_PATH, build_table, load_table
+from agents.schedule_oracle import context_env_kwargs as hbm_kwargs
 from agents.schedule_oracle import table_label as label_of
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -47,14 +48,6 @@ _ORDER = ((45.0, 0.5), (180.0, 0.3), (60.0, 0.3), (90.0, 0.55), (120.0, 0.45), (
 CONTEXTS = tuple((label_of(c), c) for c in sorted(
     (c for c, split in CONTEXT_GRID if split == "interpolation"),
     key=lambda c: (_ORDER.index((c["excitation_amplitude"], c["friction_coefficient"])), c["contact_stiffness"])))
-
-
-def hbm_kwargs(ctx: dict) -> dict:
-    """The schedule oracle's env_kwargs of a context (its excitation, mu and stiffness)."""
-    k = ctx["contact_stiffness"]
-    return {"excitation_amplitude": ctx["excitation_amplitude"],
-            "physics": {"damper": {"friction_coefficient": ctx["friction_coefficient"], "normal_stiffness": k,
-                                   "tangential_stiffness": k}}}
 
 
 def _build(label: str, ctx: dict) -> float:

@@ -20,7 +20,7 @@ It never sees the context. At each context of ``agents.evaluation.contexts.CONTE
 * at ``--held-out`` further contexts drawn inside the envelope (scrambled Sobol, seed
   ``HELD_OUT_SEED``, none of the estimator's), on the envelope grid, against the best passive
   mass found in time there: masses of ``MASS_GRID`` around the load rule's guess
-  (0.2 kg x (A / 120 N/m)(0.3 / mu)), walked until the best has a worse one on each side;
+  (the nominal mass x (A / A_0)(mu_0 / mu)), walked until the best has a worse one on each side;
 * beside it, from the same summary and ``benchmarks/results_lookup_contexts.json`` (not
   recomputed): the nominal table blind to the context, the SAC default's IQM.
 """
@@ -86,9 +86,14 @@ def _passive_walk(ctx: dict, freqs, in_band) -> dict:
     from agents.evaluation import EvalSettings
     from agents.evaluation.contexts import MASS_GRID
     from agents.evaluation.rollouts import evaluate_passive
+    from damper_env.envs.contexts import nominal_context
+    from damper_env.physics.params import ScenarioParams
 
+    sc = ScenarioParams()
+    nom = nominal_context(sc)
     grid = np.array(MASS_GRID)
-    guess = 0.2 * (ctx["excitation_amplitude"] / 120.0) * (0.3 / ctx["friction_coefficient"])
+    guess = sc.damper.mass * (ctx["excitation_amplitude"] / nom["excitation_amplitude"]) * (
+        nom["friction_coefficient"] / ctx["friction_coefficient"])
     peaks: dict[int, float] = {}
 
     def peak(j: int) -> float:

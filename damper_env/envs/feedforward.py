@@ -67,7 +67,10 @@ LEVEL_GAIN_MAX = 1.0
 
 def load_schedule_table(path) -> dict:
     """{frequency Hz: schedule dict} of a table file (its ``rows``' ``frequency_hz`` and ``schedule_N``)."""
-    data = json.loads(Path(path).read_text())
+    return _schedule_rows(json.loads(Path(path).read_text()))
+
+
+def _schedule_rows(data: dict) -> dict:
     return {float(r["frequency_hz"]): r["schedule_N"] for r in data["rows"]}
 
 
@@ -276,10 +279,14 @@ class ContextEstimator:
 
     def __call__(self, history: np.ndarray, frequency) -> np.ndarray:
         """The estimated contexts (n, 3): excitation amplitude (N/m), mu, contact stiffness (N/m)."""
-        y = np.array([self._forward(x) for x in (self.inputs(history, frequency) - self.x_mean) / self.x_std])
-        y = y.reshape(-1, len(self.y_mean)) * self.y_std + self.y_mean
+        y = self.outputs(self.inputs(history, frequency))
         a_ref, k_ref = self.reference
         return np.stack([a_ref * np.exp(y[:, 0]), y[:, 1], k_ref * np.exp(y[:, 2])], axis=1)
+
+    def outputs(self, x: np.ndarray) -> np.ndarray:
+        """The network's outputs (n, 3) for input rows ``x`` (``inputs``): log(A / A_ref), mu, log(k / k_ref)."""
+        y = np.array([self._forward(r) for r in (np.asarray(x, float) - self.x_mean) / self.x_std])
+        return y.reshape(-1, len(self.y_mean)) * self.y_std + self.y_mean
 
     def _forward(self, x: np.ndarray) -> np.ndarray:
         """The network on one standardised input row. Row by row, so that an env's estimate does
@@ -305,8 +312,7 @@ def load_library(directory=LIBRARY_DIR) -> list[tuple[dict, dict]]:
     out = []
     for p in sorted(Path(directory).glob("*.json")):
         data = json.loads(p.read_text())
-        out.append(({k: float(data["context"][k]) for k in ESTIMATED_CONTEXT},
-                    {float(r["frequency_hz"]): r["schedule_N"] for r in data["rows"]}))
+        out.append(({k: float(data["context"][k]) for k in ESTIMATED_CONTEXT}, _schedule_rows(data)))
     return out
 
 
