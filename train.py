@@ -108,6 +108,9 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--log-dir", default="logs", help="run folders go to LOG_DIR/ALGO/")
     ap.add_argument("--env-kwargs", nargs="*", default=[], metavar="K=V",
                     help="env arguments, on top of the YAML's env_kwargs")
+    ap.add_argument("--conf-file", default=None, metavar="PATH",
+                    help="the YAML of hyperparameters (rl-zoo format, one entry per env id) instead of "
+                         "agents/hyperparams/ALGO.yml, e.g. agents/hyperparams/sac_envelope_asymmetric.yml")
     ap.add_argument("--hyperparams", nargs="*", default=[], metavar="K=V",
                     help="hyperparameters, on top of the YAML's")
     ap.add_argument("--device", default="cpu", help="torch device (cpu: the nets are small)")
@@ -130,7 +133,7 @@ def run_kwargs(args, argv) -> dict:
                 hyperparams=parse_kv(args.hyperparams, "--hyperparams"), device=args.device,
                 eval_freq=args.eval_freq, eval_episodes=args.eval_episodes,
                 checkpoint_freq=args.checkpoint_freq, vec_env=args.vec_env, threads=args.threads,
-                progress=not args.no_progress,
+                progress=not args.no_progress, conf_file=args.conf_file,
                 command=[sys.argv[0], *argv] if argv is not None else list(sys.argv))
 
 
@@ -170,11 +173,11 @@ def main(argv=None):
 
     ap = build_parser()
     args = ap.parse_args(argv)
-    if args.env is None:
-        args.env = default_env_for(args.algo)
     if args.seeds is None and args.ray_address is not None:
         ap.error("--ray-address goes with --seeds (a single --seed runs in-process)")
     try:
+        if args.env is None:
+            args.env = default_env_for(args.algo, args.conf_file)
         kwargs = run_kwargs(args, argv)
         if args.seeds is None:
             return train_single(args.seed, kwargs)

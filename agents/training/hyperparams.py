@@ -20,7 +20,7 @@ from damper_env import ENV_ID
 
 from .envs import DEFAULT_ENV_ID
 
-__all__ = ["ALGOS", "HYPER_DIR", "ConfigError", "parse_kv", "algo_class", "default_env_for", "load_hyperparams",
+__all__ = ["ALGOS", "HYPER_DIR", "ConfigError", "parse_kv", "algo_class", "default_env_for", "load_hyperparams", "hyperparams_path",
            "check_hyperparams", "build_model_kwargs"]
 
 #: the algorithms that train.py trains and evaluate.py loads: SB3's, and CrossQ and TQC from
@@ -87,19 +87,43 @@ def _is_algo_kwarg(algo: str, name: str) -> bool:
     return name in inspect.signature(algo_class(algo).__init__).parameters
 
 
-def default_env_for(algo: str) -> str:
+def hyperparams_path(algo: str, conf_file: str | Path | None = None) -> Path:
+    """The YAML of the hyperparameters: ``conf_file`` if given (``train.py --conf-file``, as
+    rl-zoo's flag), else ``agents/hyperparams/{algo}.yml``; a missing file is a ConfigError."""
+    if conf_file is None:
+        return HYPER_DIR / f"{algo}.yml"
+    path = Path(conf_file)
+    if not path.is_file():
+        raise ConfigError(f"--conf-file {str(conf_file)!r} is not a file: give a YAML of hyperparameters in the "
+                          "format of agents/hyperparams/sac.yml")
+    return path
+
+
+def _read_yaml(path: Path) -> dict:
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        raise ConfigError(f"{path} is not valid YAML: {' '.join(str(err).split())}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path} must map env ids to hyperparameters, got {type(data).__name__}")
+    return data
+
+
+def default_env_for(algo: str, conf_file: str | Path | None = None) -> str:
     """``DEFAULT_ENV_ID`` when the algorithm's YAML has hyperparameters for it (SAC), else the 1 ms env."""
-    path = HYPER_DIR / f"{algo}.yml"
-    data = yaml.safe_load(path.read_text()) if path.exists() else {}
-    return DEFAULT_ENV_ID if DEFAULT_ENV_ID in (data or {}) else ENV_ID
+    path = hyperparams_path(algo, conf_file)
+    data = _read_yaml(path) if path.exists() else {}
+    return DEFAULT_ENV_ID if DEFAULT_ENV_ID in data else ENV_ID
 
 
-def load_hyperparams(algo: str, overrides: dict, env_id: str = DEFAULT_ENV_ID) -> dict:
-    """The entry ``env_id`` of ``agents/hyperparams/{algo}.yml`` (zoo format), with ``overrides`` on top."""
+def load_hyperparams(algo: str, overrides: dict, env_id: str = DEFAULT_ENV_ID,
+                     conf_file: str | Path | None = None) -> dict:
+    """The entry ``env_id`` of ``agents/hyperparams/{algo}.yml`` (zoo format), or of ``conf_file``,
+    with ``overrides`` on top."""
     if algo not in ALGOS:
         raise ConfigError(f"algo {algo!r} is not one of {', '.join(ALGOS)}")
-    path = HYPER_DIR / f"{algo}.yml"
-    data = yaml.safe_load(path.read_text())
+    path = hyperparams_path(algo, conf_file)
+    data = _read_yaml(path)
     if env_id not in data:
         raise ConfigError(f"{path} has no entry for {env_id} (it has: {', '.join(map(str, data))})")
     hp = dict(data[env_id])
@@ -172,6 +196,7 @@ _CHECKS = {
     "max_grad_norm": (lambda v: _is_num(v) and v > 0, "a number > 0"),
     "sde_sample_freq": (lambda v: _is_int(v) and (v >= 1 or v == -1), "an integer >= 1, or -1"),
     "use_sde": (lambda v: isinstance(v, bool), "true or false"),
+    "target_entropy": (lambda v: v == "auto" or _is_num(v), "'auto' or a number"),
     "normalize_advantage": (lambda v: isinstance(v, bool), "true or false"),
     "optimize_memory_usage": (lambda v: isinstance(v, bool), "true or false"),
     "n_timesteps": (lambda v: _is_num(v) and v >= 1 and float(v).is_integer(), "an integer >= 1"),

@@ -53,11 +53,11 @@ def _check_log_dir(log_dir: Path, algo: str) -> None:
             raise ConfigError(f"--log-dir {str(log_dir)!r}: {str(p)!r} exists and is not a directory")
 
 
-def _resolve(algo, env_id, total_timesteps, n_envs, env_kwargs, hyperparams):
+def _resolve(algo, env_id, total_timesteps, n_envs, env_kwargs, hyperparams, conf_file=None):
     """(hyperparameters, env kwargs, n_envs, budget) of a run, checked."""
     if env_id not in env_ids():
         raise ConfigError(f"--env {env_id!r} is not one of {', '.join(env_ids())}")
-    hp = load_hyperparams(algo, hyperparams or {}, env_id=env_id)
+    hp = load_hyperparams(algo, hyperparams or {}, env_id=env_id, conf_file=conf_file)
     check_hyperparams(algo, hp)
     yaml_env_kwargs = hp.get("env_kwargs") or {}
     # env_kwargs of the YAML, then --env-kwargs on top (merged; rl-zoo's --env-kwargs replaces the YAML's)
@@ -142,7 +142,8 @@ class TrainingRun:
                  total_timesteps: int | None = None, n_envs: int | None = None, log_dir: str = "logs",
                  env_kwargs: dict | None = None, hyperparams: dict | None = None, device: str = "cpu",
                  eval_freq: int | None = None, eval_episodes: int = 8, checkpoint_freq: int | None = None,
-                 vec_env: str = "native", threads: int = 1, progress: bool = True, command: list[str] | None = None):
+                 vec_env: str = "native", threads: int = 1, progress: bool = True, command: list[str] | None = None,
+                 conf_file: str | None = None):
         self.algo, self.seed, self.env_id = algo, seed, env_id
         self.log_dir = Path(log_dir)
         self.device, self.vec_env, self.threads, self.progress = device, vec_env, threads, progress
@@ -151,7 +152,7 @@ class TrainingRun:
         self.command = list(sys.argv if command is None else command)
         #: what was asked for; ``setup`` resolves it against the YAML (``hp``, ``env_kwargs``, ``n_envs``, ``total``)
         self.requested = dict(total_timesteps=total_timesteps, n_envs=n_envs, env_kwargs=env_kwargs,
-                              hyperparams=hyperparams)
+                              hyperparams=hyperparams, conf_file=conf_file)
         self.run_dir: Path | None = None
         self.model = None
         self._t0 = None
@@ -245,6 +246,8 @@ class TrainingRun:
             "timesteps_planned": self.budget,
             "eval_freq": self.eval_freq,
             "checkpoint_freq": self.checkpoint_freq,
+            # the hyperparameters' YAML, when train.py --conf-file gave one (its entry is in "hyperparams")
+            **({"conf_file": str(self.requested["conf_file"])} if self.requested["conf_file"] else {}),
         }
 
     def _callbacks(self):
@@ -335,5 +338,5 @@ def train_one(*args, **kwargs) -> Path:
     """One training run, as ``train.py --seed SEED``: ``TrainingRun(*args, **kwargs)`` set up
     and trained (the same arguments, in the same order: algo, seed, env_id, total_timesteps,
     n_envs, log_dir, env_kwargs, hyperparams, device, eval_freq, eval_episodes,
-    checkpoint_freq, vec_env, threads, progress, command); returns the run folder."""
+    checkpoint_freq, vec_env, threads, progress, command, conf_file); returns the run folder."""
     return TrainingRun(*args, **kwargs).setup().learn()

@@ -80,6 +80,7 @@ def test_seed_and_seeds_are_mutually_exclusive_and_seeds_unique(tmp_path, capsys
     ("sac", "ent_coef=auto_-1", r"ent_coef='auto_-1'"),
     ("sac", "use_sde=1", r"use_sde=1 .* true or false"),
     ("sac", "policy_kwargs=dict(net_arch=", r"policy_kwargs=.* does not evaluate"),
+    ("sac", "target_entropy=low", r"target_entropy='low' .* 'auto' or a number"),
     ("td3", "policy_delay=0", r"policy_delay=0 .* an integer >= 1"),
     ("ppo", "n_steps=0", r"n_steps=0 .* an integer >= 1"),
     ("ppo", "batch_size=1", r"batch_size=1 .* an integer >= 2"),
@@ -147,6 +148,32 @@ def test_help_shows_every_default_and_the_ray_flags(capsys):
         assert needle in out, needle
     for action in train.build_parser()._actions:
         assert action.help, action.option_strings
+
+
+def test_conf_file_gives_the_earlier_envelope_default_as_its_models_recorded_it():
+    # agents/hyperparams/sac_envelope_asymmetric.yml is the per-cycle entry of sac.yml before the
+    # identifying table: its hyperparameters are those the committed models of that run recorded
+    rec = yaml.safe_load((ROOT / "docs/results/models_envelope/sac_seed0/config.yml").read_text())
+    conf = ROOT / "agents/hyperparams/sac_envelope_asymmetric.yml"
+    assert training.load_hyperparams("sac", {}, conf_file=conf) == rec["hyperparams"]
+    assert training.default_env_for("sac", conf) == training.DEFAULT_ENV_ID
+    # and the default YAML is another configuration (the identifying table's residual)
+    assert training.load_hyperparams("sac", {})["env_kwargs"]["feedforward"] == "identify_lookup"
+
+
+def test_a_bad_conf_file_is_refused_before_any_run_folder(tmp_path):
+    logs = tmp_path / "logs"
+    with pytest.raises(SystemExit, match=r"--conf-file '.*nope\.yml' is not a file"):
+        train.main(["--log-dir", str(logs), "--conf-file", str(tmp_path / "nope.yml")])
+    bad = tmp_path / "bad.yml"
+    bad.write_text("- a list, not a mapping\n")
+    with pytest.raises(SystemExit, match=r"bad\.yml must map env ids to hyperparameters, got list"):
+        train.main(["--log-dir", str(logs), "--conf-file", str(bad)])
+    other = tmp_path / "other.yml"
+    other.write_text("Pendulum-v1:\n  n_timesteps: 10\n")
+    with pytest.raises(SystemExit, match=r"other\.yml has no entry for damper_env/SemiActiveDamper-v0"):
+        train.main(["--log-dir", str(logs), "--conf-file", str(other)])
+    assert not logs.exists()
 
 
 def test_env_ids_and_the_default_env():
