@@ -21,7 +21,7 @@ from functools import cache
 from pathlib import Path
 from statistics import median
 
-from agents.evaluation.context_report import context_entry
+from agents.evaluation.context_report import EARLIER_DEFAULT_SUMMARY, context_entry
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
@@ -96,9 +96,15 @@ GAIN_ORACLE = "benchmarks/results_gain_oracle.json"
 CONTEXT_ORACLE = "benchmarks/results_context_oracle.json"
 IDENTIFY = "benchmarks/results_identify_contexts.json"
 BOUNDED = "benchmarks/results_bounded_residual.json"
+DEFAULT_RUN = "benchmarks/results_default_run.json"
 SCREEN = "benchmarks/results_evaluate_screen.json"
 ENVELOPE = "docs/results/envelope/summary.json"
 ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
+ENVELOPE_EARLIER = EARLIER_DEFAULT_SUMMARY
+#: the default run's rows
+DEFAULT_LABEL = "SAC default (bounded residual on the identifying table)"
+#: the column of the envelope default before the identifying table (issue 18's first 10 seeds)
+EARLIER_LABEL = "SAC, earlier envelope default (asymmetric critic, no table), IQM"
 THROUGHPUT = "benchmarks/results_contexts_throughput.json"
 CYCLE = "benchmarks/results_cycle.json"
 SPLIT = "benchmarks/results_training_split.json"
@@ -463,23 +469,27 @@ def lookup_contexts() -> str:
                   "scaled table, actuator limit scaled too (diagnostic)",
                   "level-adaptive table (blind: estimates the level from the response)",
                   "best fixed gain on the table and its ceiling (oracle)", "its load gain",
-                  "SAC default, IQM",
+                  EARLIER_LABEL,
                   "synchronous law, nominal tuning"], rows)
 
 
 def context_oracle() -> str:
     d = load(CONTEXT_ORACLE)
+    default = load(ENVELOPE)["contexts"]
     rows = []
     for e in d["contexts"]:
         c = e["context"]
+        now = context_entry(default, c)["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"]
         rows.append([f"{c['excitation_amplitude']:g} N/m, μ {c['friction_coefficient']:g}, "
                      f"k {c['contact_stiffness'] / 1e8:g}e8", f"{e['passive_optimum_kg']:.3g} kg",
                      pct(e["context_aware_oracle_pct"]), pct(e["context_blind_table_pct"]), pct(e["sac_iqm_pct"]),
                      num(e["sac_gap_to_the_oracle_points"], 1, True), num(e["not_knowing_the_context_points"], 1, True),
-                     num(e["learning_leaves_points"], 1, True)])
+                     num(e["learning_leaves_points"], 1, True), pct(now),
+                     num(now - e["context_aware_oracle_pct"], 1, True)])
     return table(["context", "its passive optimum", "optimal schedule for the context (oracle, in time)",
-                  "nominal table, blind to the context", "SAC default, IQM", "SAC's gap to the oracle (points)",
-                  "of which: not knowing the context", "of which: what learning leaves"], rows)
+                  "nominal table, blind to the context", EARLIER_LABEL, "its gap to the oracle (points)",
+                  "of which: not knowing the context", "of which: what learning leaves",
+                  f"{DEFAULT_LABEL}, IQM", "its gap to the oracle (points)"], rows)
 
 
 def identify_contexts() -> str:
@@ -515,11 +525,17 @@ def identify_contexts() -> str:
                   f"the same, grid shifted by {d['shift_hz']:g} Hz",
                   f"identifying table vs the fixed design ({d['fixed_design_kg']:.3g} kg)",
                   "its band-peak root stress / the passive optimum's (MPa)",
-                  "nominal table, blind", "optimal schedule for the context (oracle)", "SAC default, IQM"], rows)
+                  "nominal table, blind", "optimal schedule for the context (oracle)", EARLIER_LABEL], rows)
 
 
-def bounded_residual() -> str:
-    d = load(BOUNDED)
+def default_run() -> str:
+    """The default run's models (``benchmarks/bounded_residual.py --models`` of them)."""
+    return bounded_residual(DEFAULT_RUN, "SAC default")
+
+
+def bounded_residual(path: str = BOUNDED, label: str = "bounded residual, 60k decisions") -> str:
+    d = load(path)
+    oracle = load(CONTEXT_ORACLE)["contexts"]
     rows = []
     for e in d["contexts"]:
         c, v = e["context"], e["vs_passive_optimum_pct"]
@@ -528,19 +544,33 @@ def bounded_residual() -> str:
                      bold(f"{pct(v['iqm'])} [{num(v['ci95'][0], 1, True)}, {num(v['ci95'][1], 1, True)}]",
                           e["split"] == "interpolation"),
                      pct(v["worst"]), "yes" if e["every_seed_beats_the_passive_optimum"] else "no",
-                     pct(e["vs_fixed_design_pct"]["iqm"]), pct(e["table_alone_pct"]), pct(e["sac_default_iqm_pct"])])
-    for split in ("interpolation", "extrapolation"):
+                     pct(e["vs_fixed_design_pct"]["iqm"]), pct(e["table_alone_pct"]),
+                     _oracle_gap(oracle, c, v["iqm"]), pct(e["earlier_default_iqm_pct"])])
+    for split in ("interpolation", "extrapolation", "held_out"):
+        if split not in d:
+            continue
         m = d[split]
-        rows.append([f"{split}: mean of the IQMs (largest)", "", f"{pct(m['mean_iqm_pct'])} ({pct(m['largest_iqm_pct'])})",
+        name = f"{m['n']} held-out contexts inside the envelope" if split == "held_out" else split
+        rows.append([f"{name}: mean of the IQMs (largest)", "", f"{pct(m['mean_iqm_pct'])} ({pct(m['largest_iqm_pct'])})",
                      pct(m["worst_seed_pct"]), f"{m['contexts_every_seed_beats']} of {m['n']}",
-                     pct(m["mean_iqm_vs_fixed_design_pct"]), "", ""])
+                     pct(m["mean_iqm_vs_fixed_design_pct"]),
+                     pct(m["table_alone_mean_pct"]) + " (mean)" if "table_alone_mean_pct" in m else "", "", ""])
     n = d["nominal_48_frequency_grid"]
     rows.append(["nominal, evaluate.py's 48 frequencies", "120 N/m, μ 0.3, k 1e8",
                  f"{pct(n['iqm'])} [{num(n['ci95'][0], 1, True)}, {num(n['ci95'][1], 1, True)}]", pct(n["worst"]),
-                 "", "", "", ""])
-    return table(["split", "context", f"bounded residual, {len(d['seeds'])} seeds: IQM [95 % CI] vs the passive "
-                  "optimum there", "worst seed", "every seed below that optimum", "IQM vs the fixed design",
-                  "identifying table alone (its untrained policy)", "SAC default, IQM"], rows)
+                 "", "", "", "", ""])
+    return table(["split", "context", f"{label}, {len(d['seeds'])} seeds: IQM [95 % CI] vs the passive optimum there",
+                  "worst seed", "every seed below that optimum",
+                  "IQM vs the fixed design", "identifying table alone (its untrained policy)",
+                  "IQM's gap to the context-aware oracle (points)", EARLIER_LABEL], rows)
+
+
+def _oracle_gap(oracle: list, ctx: dict, iqm: float) -> str:
+    """``iqm`` minus the context-aware oracle's band peak there (points), or "–" where there is none."""
+    try:
+        return num(iqm - context_entry(oracle, ctx)["context_aware_oracle_pct"], 1, True)
+    except KeyError:  # the oracle's tables cover the interpolation contexts only
+        return "–"
 
 
 def learning_pilots() -> str:
@@ -685,7 +715,8 @@ def _row_pct(entry: dict, name: str) -> str:
 
 def envelope() -> str:
     """The evaluation across contexts: every context of the grid, vs its own passive optimum."""
-    new, old = load(ENVELOPE), load(ENVELOPE_NOMINAL_RUN)
+    new, earlier, old = load(ENVELOPE), load(ENVELOPE_EARLIER), load(ENVELOPE_NOMINAL_RUN)
+    earlier_by = {e["label"]: e for e in earlier["contexts"]}
     old_by = {e["label"]: e for e in old["contexts"]}
     rows = []
     for e in new["contexts"]:
@@ -694,21 +725,23 @@ def envelope() -> str:
                      f"{num(e['passive_optimum_kg'], 3)} kg, {mm(e['passive_optimum_band_peak_m'])} mm",
                      _row_pct(e, "fixed_design"), _row_pct(e, "scheduled_oracle"),
                      _row_pct(e, "synchronous_modulation"), bold(_ctx_group(e, "sac")),
-                     _ctx_group(e, "untrained_sac"), _ctx_group(o, "sac")])
+                     _ctx_group(e, "untrained_sac"), _ctx_group(earlier_by.get(e["label"], {"groups": {}}), "sac"),
+                     _ctx_group(o, "sac")])
     fixed = num(new["envelope"]["fixed_design_kg"], 3)
     return table(["context (excitation, μ, contact stiffness)", "split", "passive optimum there",
                   f"fixed design ({fixed} kg)", "scheduled passive oracle", "synchronous law (nominal tuning)",
-                  "SAC, envelope run (the default): IQM [95 % CI], worst seed", "its untrained networks",
-                  "SAC, nominal-only run"], rows)
+                  f"{DEFAULT_LABEL}: IQM [95 % CI], worst seed", "its untrained networks (the identifying table)",
+                  "SAC, earlier envelope default (asymmetric critic, no table)", "SAC, nominal-only run"], rows)
 
 
 def envelope_means() -> str:
     """Means over the contexts of each split of the per-context IQMs (and the fixed design)."""
-    new, old = load(ENVELOPE), load(ENVELOPE_NOMINAL_RUN)
+    new, earlier, old = load(ENVELOPE), load(ENVELOPE_EARLIER), load(ENVELOPE_NOMINAL_RUN)
     rows = []
     for split in ("interpolation", "extrapolation"):
-        for label, summ, group in (("SAC, envelope run (the default)", new, "sac"),
-                                   ("its untrained networks", new, "untrained_sac"),
+        for label, summ, group in ((DEFAULT_LABEL, new, "sac"),
+                                   ("its untrained networks (the identifying table)", new, "untrained_sac"),
+                                   ("SAC, earlier envelope default (asymmetric critic, no table)", earlier, "sac"),
                                    ("SAC, nominal-only run", old, "sac")):
             es = [e for e in summ["contexts"] if e["split"] == split and group in e["groups"]]
             if not es:
@@ -805,6 +838,7 @@ TABLES = {
     "context-oracle": context_oracle,
     "identify-contexts": identify_contexts,
     "bounded-residual": bounded_residual,
+    "default-run": default_run,
     "learning-pilots": learning_pilots,
     "objective-mismatch": objective_mismatch,
     "exploration-noise": exploration_noise,
@@ -814,8 +848,8 @@ TABLES = {
 SOURCES = {
     "cycle": [CYCLE],
     "training-split": [SPLIT],
-    "envelope": [ENVELOPE, ENVELOPE_NOMINAL_RUN],
-    "envelope-means": [ENVELOPE, ENVELOPE_NOMINAL_RUN],
+    "envelope": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN],
+    "envelope-means": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN],
     "contexts-throughput": [THROUGHPUT],
     "envelope-pilots": [PILOTS],
     "baselines": [SUMMARY],
@@ -834,9 +868,10 @@ SOURCES = {
     "oracle-gap": [SCREENED],
     "lookup-table": [LOOKUP],
     "lookup-contexts": [LOOKUP_CONTEXTS],
-    "context-oracle": [CONTEXT_ORACLE],
+    "context-oracle": [ENVELOPE, CONTEXT_ORACLE],
     "identify-contexts": [IDENTIFY, CONTEXT_ORACLE],
-    "bounded-residual": [BOUNDED],
+    "bounded-residual": [BOUNDED, CONTEXT_ORACLE],
+    "default-run": [DEFAULT_RUN, CONTEXT_ORACLE],
     "learning-pilots": [PILOTS23, LOOKUP, IDENTIFY],
     "objective-mismatch": [MISMATCH],
     "exploration-noise": [NOISE],

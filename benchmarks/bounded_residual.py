@@ -1,20 +1,25 @@
 """Ten seeds of SAC's bounded residual on the identifying table, across the envelope.
 
-    python train.py --algo sac --seeds 0-9 --hyperparams policy="'ResidualMlpPolicy'" \\
-        policy_kwargs="'dict(initial_std=0.02, actor_delay=5000, actor_hidden_dims=4, net_arch=[64, 64])'" \\
-        target_entropy=-20.0 --env-kwargs feedforward=identify_lookup reward_blades=max residual_scale=0.03
+    python train.py --algo sac --seeds 0-9 --total-timesteps 60000   # 60k decisions (the committed models)
     python benchmarks/bounded_residual.py [--models docs/results/models_identify_rs03] [--workers 2]
+    python train.py --algo sac --seeds 0-9                            # the default run (30k decisions)
+    python benchmarks/bounded_residual.py --models docs/results/models_envelope_identify \\
+        --out benchmarks/results_default_run.json
 
-The run is the default's configuration (across the envelope, the asymmetric critic) with the
-action a residual on the identifying table (``feedforward="identify_lookup"``), bounded by
-``residual_scale=0.03``, learned by ``ResidualMlpPolicy`` (started at the zero residual, the
-critic trained alone for the first 5000 gradient steps), target entropy -20 and the
-larger-blade reward. Its untrained networks play the table exactly (the zero residual), so the
-table alone (``benchmarks/results_identify_contexts.json``) is the untrained policy's row.
+Both runs are the default configuration of ``agents/hyperparams/sac.yml`` (across the envelope,
+the asymmetric critic; the committed 60k models were trained before it was the default, with the
+same settings given as flags): the action a residual on the identifying table
+(``feedforward="identify_lookup"``), bounded by ``residual_scale=0.03``, learned by
+``ResidualMlpPolicy`` (started at the zero residual, the critic trained alone for the first 5000
+gradient steps), target entropy -20 and the larger-blade reward. Its untrained networks play
+the table exactly (the zero residual), so the table alone
+(``benchmarks/results_identify_contexts.json``) is the untrained policy's row.
 
 Each final model (``sac_seed*/model.zip``) is played, with its run's env_kwargs, at every context
 of ``CONTEXT_GRID`` on the envelope grid and at the nominal point on ``evaluate.py``'s 48-frequency
-grid (the 3 s protocol). Its training objective: the mean return on the run's 8 evaluation
+grid (the 3 s protocol), and at the 16 held-out contexts of ``benchmarks/identify_contexts.py``
+(Sobol draws inside the envelope, each against its own passive optimum found there in time).
+Its training objective: the mean return on the run's 8 evaluation
 episodes at the first evaluation (the actor still held: the table) and at the end. Against each context's passive optimum and the fixed design from
 ``docs/results/envelope/summary.json`` (and the nominal passive optimum of
 ``docs/results/summary.json``): the IQM over the seeds with its 95 % bootstrap CI
@@ -38,20 +43,26 @@ IDENTIFY = ROOT / "benchmarks" / "results_identify_contexts.json"
 
 
 def _peak(args) -> tuple[str, int, float]:
-    """(model, context index or -1 for the nominal 48-frequency grid, band peak m)."""
+    """(model, job key, band peak m). The key: -1 for the nominal 48-frequency grid, the index
+    of a ``CONTEXT_GRID`` context, or a held-out context's index plus ``HELD``; ``ctx`` is given
+    for the held-out ones."""
     from agents.evaluation import EvalSettings
     from agents.evaluation.contexts import CONTEXT_GRID, context_frequency_grid
     from agents.evaluation.models import evaluate_model
     from agents.evaluation.protocol import frequency_grid
 
-    path, c = args
+    path, c, ctx = args
     if c < 0:
         f, b = frequency_grid()
         ctx = next(x for x, split in CONTEXT_GRID if split == "nominal")
     else:
         f, b = context_frequency_grid()
-        ctx = CONTEXT_GRID[c][0]
+        ctx = CONTEXT_GRID[c][0] if c < HELD else ctx
     return path, c, float(evaluate_model(path, f, b, EvalSettings(), "m", context=ctx).band_peak)
+
+
+#: job keys of the held-out contexts start here
+HELD = 1000
 
 
 def main(argv=None) -> dict:
@@ -60,7 +71,7 @@ def main(argv=None) -> dict:
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_bounded_residual.json"))
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args(argv)
-    from agents.evaluation.context_report import context_entry
+    from agents.evaluation.context_report import context_entry, earlier_default_iqm
     from agents.evaluation.contexts import CONTEXT_GRID
     from agents.evaluation.report import iqm_summary
 
@@ -70,10 +81,12 @@ def main(argv=None) -> dict:
         raise SystemExit(f"error: no sac_seed*/model.zip under --models {args.models}")
     seeds = [int(Path(p).parent.name.removeprefix("sac_seed")) for p in paths]
     summary = json.loads(ENVELOPE.read_text())
-    identify = json.loads(IDENTIFY.read_text())["contexts"]
+    identify_all = json.loads(IDENTIFY.read_text())
+    identify, held = identify_all["contexts"], identify_all.get("held_out", [])
     nominal_ref = {c["name"]: c for c in json.loads(NOMINAL.read_text())["controllers"]}["passive_optimum"][
         "band_peak_tip_amplitude_m"]
-    jobs = [(p, c) for p in paths for c in (-1, *range(len(CONTEXT_GRID)))]
+    jobs = [(p, c, None) for p in paths for c in (-1, *range(len(CONTEXT_GRID)))]
+    jobs += [(p, HELD + j, h["context"]) for p in paths for j, h in enumerate(held)]
     with ProcessPoolExecutor(args.workers) as ex:
         peaks = {(p, c): v for p, c, v in ex.map(_peak, jobs)}
     out = {"models": args.models, "seeds": seeds, "contexts": []}
@@ -92,21 +105,38 @@ def main(argv=None) -> dict:
                                 "vs_passive_optimum_pct": iqm_summary(v), "vs_fixed_design_pct": iqm_summary(fx),
                                 "every_seed_beats_the_passive_optimum": bool(max(v) < 0.0),
                                 "table_alone_pct": context_entry(identify, ctx)["vs_passive_optimum_pct"],
-                                "sac_default_iqm_pct": e["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"]})
-    for split in ("interpolation", "extrapolation"):
-        rows = [r for r in out["contexts"] if r["split"] == split]
+                                "earlier_default_iqm_pct": earlier_default_iqm(ROOT, ctx)})
+    # the identifying table's held-out contexts (benchmarks/identify_contexts.py: Sobol draws inside
+    # the envelope, each against its own passive optimum found in time over MASS_GRID)
+    out["held_out_contexts"] = []
+    for j, h in enumerate(held):
+        ref = h["passive"]["band_peak_m"]
+        v = [100.0 * (peaks[(p, HELD + j)] / ref - 1.0) for p in paths]
+        out["held_out_contexts"].append({"context": h["context"], "split": "held_out", "per_seed_pct": v,
+                                "vs_passive_optimum_pct": iqm_summary(v),
+                                "vs_fixed_design_pct": iqm_summary(
+                                    [100.0 * (peaks[(p, HELD + j)] / h["fixed_design_band_peak_m"] - 1.0) for p in paths]),
+                                "every_seed_beats_the_passive_optimum": bool(max(v) < 0.0),
+                                "table_alone_pct": h["vs_passive_optimum_pct"]})
+    for split in ("interpolation", "extrapolation", "held_out"):
+        rows = [r for r in out["contexts"] + out["held_out_contexts"] if r["split"] == split]
+        if not rows:
+            continue
         out[split] = {"mean_iqm_pct": float(np.mean([r["vs_passive_optimum_pct"]["iqm"] for r in rows])),
                       "largest_iqm_pct": float(max(r["vs_passive_optimum_pct"]["iqm"] for r in rows)),
                       "mean_iqm_vs_fixed_design_pct": float(np.mean([r["vs_fixed_design_pct"]["iqm"] for r in rows])),
                       "worst_seed_pct": float(max(max(r["per_seed_pct"]) for r in rows)),
                       "contexts_every_seed_beats": int(sum(r["every_seed_beats_the_passive_optimum"] for r in rows)),
+                      "contexts_iqm_at_least_15_pct_below": int(sum(r["vs_passive_optimum_pct"]["iqm"] <= -15.0
+                                                                    for r in rows)),
+                      "table_alone_mean_pct": float(np.mean([r["table_alone_pct"] for r in rows])),
                       "n": len(rows)}
     out["wall_time_s"] = round(time.time() - t0, 1)
     Path(args.out).write_text(json.dumps(out, indent=1))
     for r in out["contexts"]:
         s = r["vs_passive_optimum_pct"]
         print(f"{r['split']:13s} {r['context']}: IQM {s['iqm']:+.1f} % [{s['ci95'][0]:+.1f}, {s['ci95'][1]:+.1f}], "
-              f"worst {s['worst']:+.1f} % (table {r['table_alone_pct']:+.1f}, SAC default {r['sac_default_iqm_pct']:+.1f})")
+              f"worst {s['worst']:+.1f} % (table {r['table_alone_pct']:+.1f}, earlier envelope default {r['earlier_default_iqm_pct']:+.1f})")
     n = out["nominal_48_frequency_grid"]
     tr = out["training_return"]
     print(f"training return: final above the table in {tr['seeds_above_the_table']} of {len(paths)} seeds")

@@ -27,7 +27,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from agents.evaluation import EvalSettings
-from agents.evaluation.context_report import context_entry
+from agents.evaluation.context_report import context_entry, earlier_default_iqm
 from agents.evaluation.contexts import CONTEXT_GRID, context_frequency_grid
 from agents.evaluation.models import evaluate_lookup_table, evaluate_schedule_table
 from agents.schedule_oracle import LOOKUP_PATH, build_table, load_table
@@ -87,7 +87,7 @@ def play(out_path: Path) -> dict:
         kw = {"contexts": ctx}
         aware = evaluate_schedule_table(load_table(path), f, b, EvalSettings(), kw)
         table_blind = evaluate_lookup_table(blind, f, b, EvalSettings(), kw, source=LOOKUP_PATH.name)
-        sac = c["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"]
+        sac = earlier_default_iqm(ROOT, ctx)
         e = {"label": label, "context": ctx, "table": str(path.relative_to(ROOT)),
              "table_build_s": json.loads(path.read_text())["wall_time_s"],
              "passive_optimum_kg": c["passive_optimum_kg"], "passive_optimum_band_peak_m": ref,

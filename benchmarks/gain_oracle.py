@@ -80,7 +80,7 @@ def main(argv=None) -> dict:
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_gain_oracle.json"))
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args(argv)
-    from agents.evaluation.context_report import context_entry
+    from agents.evaluation.context_report import context_entry, earlier_default_iqm
     from agents.evaluation.contexts import CONTEXT_GRID
 
     t0 = time.time()
@@ -97,7 +97,7 @@ def main(argv=None) -> dict:
                  vs_passive_optimum_pct=100.0 * (r["band_peak_m"] / ref - 1.0),
                  nominal_table_pct=lk["nominal_table"]["vs_passive_optimum_pct"],
                  adaptive_table_pct=lk["adaptive_table"]["vs_passive_optimum_pct"],
-                 sac_iqm_pct=c["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"])
+                 sac_iqm_pct=earlier_default_iqm(ROOT, ctx))
         out["contexts"].append(r)
         print(f"{split:13s} {ctx}: best gain {r['best_gain']:.3f}, {r['vs_passive_optimum_pct']:+.1f} %; a gain per "
               f"frequency {r['per_frequency']['vs_passive_optimum_pct']:+.1f} % (table "

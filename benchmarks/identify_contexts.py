@@ -148,7 +148,7 @@ def main(argv=None) -> dict:
     if args.held_out < 0:
         ap.error(f"--held-out={args.held_out} must be >= 0")
     from agents.context_estimator import sample_contexts
-    from agents.evaluation.context_report import context_entry
+    from agents.evaluation.context_report import context_entry, earlier_default_iqm
     from agents.evaluation.contexts import CONTEXT_GRID
 
     t0 = time.time()
@@ -181,7 +181,7 @@ def main(argv=None) -> dict:
                  shifted_vs_passive_optimum_pct=100.0 * (r["shifted"]["band_peak_m"] / sref - 1.0),
                  largest_estimate_error=err,
                  nominal_table_pct=context_entry(lookup, ctx)["nominal_table"]["vs_passive_optimum_pct"],
-                 sac_iqm_pct=e["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"])
+                 sac_iqm_pct=earlier_default_iqm(ROOT, ctx))
         out["contexts"].append(r)
         print(f"{split:13s} {ctx}: {r['vs_passive_optimum_pct']:+.1f} % (shifted grid "
               f"{r['shifted_vs_passive_optimum_pct']:+.1f} %); estimate within {100 * err['excitation_amplitude_rel']:.1f} %,"

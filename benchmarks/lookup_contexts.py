@@ -49,7 +49,7 @@ from pathlib import Path
 import numpy as np
 
 from agents.evaluation import EvalSettings
-from agents.evaluation.context_report import context_entry
+from agents.evaluation.context_report import context_entry, earlier_default_iqm
 from agents.evaluation.contexts import CONTEXT_GRID, context_frequency_grid
 from agents.evaluation.models import evaluate_lookup_table
 from agents.evaluation.protocol import scenario_for
@@ -97,7 +97,7 @@ def main(argv=None) -> dict:
             nominal["friction_coefficient"] / ctx["friction_coefficient"])
         entry = {"context": ctx, "split": split, "passive_optimum_kg": c["passive_optimum_kg"],
                  "passive_optimum_band_peak_m": ref, "load_gain": gain,
-                 "sac_iqm_vs_passive_optimum_pct": c["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"],
+                 "sac_iqm_vs_passive_optimum_pct": earlier_default_iqm(ROOT, ctx),
                  "synchronous_modulation_vs_passive_optimum_pct": rows["synchronous_modulation"][
                      "vs_passive_optimum_pct"]}
         limit = {"contexts": ctx, "physics": {"actuator": {"max_load": max_load * gain}}}

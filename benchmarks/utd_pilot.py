@@ -1,7 +1,9 @@
-"""A pilot of fewer gradient steps per decision (issue 20): one seed of the default run at
-4 training envs against the committed default seed, across the envelope grid.
+"""A pilot of fewer gradient steps per decision (issue 20): one seed of the envelope default
+before the identifying table (``agents/hyperparams/sac_envelope_asymmetric.yml``) at 4 training
+envs against that run's committed seed 0, across the envelope grid.
 
-    python train.py --algo sac --seed 0 --n-envs 4 --log-dir logs_utd   # 4 envs, 1 gradient step per vector step
+    python train.py --algo sac --conf-file agents/hyperparams/sac_envelope_asymmetric.yml --seed 0 \\
+        --n-envs 4 --log-dir logs_utd   # 4 envs, 1 gradient step per vector step
     python benchmarks/utd_pilot.py --pilot logs_utd/sac/SemiActiveDamperCycle-v0_seed0_*/model.zip
 
 With ``n_envs: 4`` and the YAML's ``train_freq: 1, gradient_steps: 1`` SAC takes one gradient

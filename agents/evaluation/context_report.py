@@ -18,7 +18,7 @@ import numpy as np
 from .baselines import combine_oracle
 from .report import BASELINE_ENV_ID, iqm_summary
 
-__all__ = ["collect_contexts", "context_entry", "context_rows", "envelope_summary", "context_summary", "write_context_summary",
+__all__ = ["collect_contexts", "context_entry", "earlier_default_iqm", "EARLIER_DEFAULT_SUMMARY", "context_rows", "envelope_summary", "context_summary", "write_context_summary",
            "context_plot", "context_table", "METHOD"]
 
 #: how each baseline is obtained (summary.json's ``method``)
@@ -43,6 +43,19 @@ def context_entry(entries, ctx: dict) -> dict:
         if all(abs(e["context"][k] - v) <= 1e-9 * abs(v) for k, v in ctx.items()):
             return e
     raise KeyError(f"no context {ctx} in the summary")
+
+
+#: the evaluation across the envelope of the default run before the identifying table (the
+#: asymmetric critic on the bare action, ``docs/results/models_envelope``), relative to the
+#: repository's root: the benchmarks' "earlier envelope default" column
+EARLIER_DEFAULT_SUMMARY = "docs/results/envelope_asymmetric_run/summary.json"
+
+
+def earlier_default_iqm(root: Path, ctx: dict) -> float:
+    """The earlier envelope default's IQM band peak at ``ctx``, % against that context's passive
+    optimum (``EARLIER_DEFAULT_SUMMARY`` under ``root``)."""
+    entries = json.loads((Path(root) / EARLIER_DEFAULT_SUMMARY).read_text())["contexts"]
+    return float(context_entry(entries, ctx)["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"])
 
 
 def collect_contexts(plan, results: dict) -> list[dict]:

@@ -36,17 +36,29 @@ damper_env/SemiActiveDamper-v0:
 # at every reset; reward_normalization = excitation divides the tip and stress terms by
 # (level / 120 N/m)^2, so each level counts alike (the evaluation's metric is a ratio per
 # context). The actor (the controller) does not see the context: observe_context = true
-# appends it to the observation for the critic only, and AsymmetricMlpPolicy's actor drops
-# those last 4 entries (agents/asymmetric.py, tested). Single-seed pilots that chose this
-# (benchmarks/results_envelope_pilots.json): the same without the asymmetric critic beat the
-# passive optimum at 0-2 of 7 contexts (never at the nominal point), at 40k or 70k decisions;
-# with it, at 60k decisions, at 5 of 7 (one seed). Over 10 seeds it falls short of issue 18's
-# acceptance (README, Across the operating envelope).
-# The nominal-only run (the default before issue 18, 40k decisions, 10 seeds: band-peak tip
-# IQM -27.6 % at the nominal point) is the variant
-#   python train.py --algo sac --total-timesteps 40000 --hyperparams policy="'MlpPolicy'" \
-#     policy_kwargs="'dict(net_arch=[64, 64])'" --env-kwargs contexts=None observe_context=false \
-#     reward_normalization=None
+# appends it to the observation for the critic only (the asymmetric critic; agents/asymmetric.py).
+# The action is a residual on the identifying table (feedforward = identify_lookup: the nominal
+# table for 8 decisions, then the library table nearest the context estimated from their
+# response, damper_env/envs/feedforward.py), bounded by residual_scale = 0.03 (at most 0.36 kN on
+# each load term). ResidualMlpPolicy (agents/residual.py) starts at the zero residual, so the
+# untrained policy plays the table exactly, and trains the critic alone for the first 5000
+# gradient steps; target_entropy -20 and reward_blades = max (the larger blade's tip and stress).
+# Over 10 seeds it meets issue 18's per-context bar, but the credit is the table's: the learned
+# residual is 0.4-5.2 points above the table alone at every context (README, Across the
+# operating envelope; benchmarks/bounded_residual.py). 30k decisions: the same run at 60k (10
+# seeds, docs/results/models_identify_rs03) took 881 s alone, over issue 18's 10 minutes, and
+# its evaluation return did not move from 30k to 60k decisions (each seed within 4 %).
+# Variants (documented in the README):
+#   the envelope default before the identifying table (asymmetric critic on the bare action, 60k
+#   decisions, 10 seeds in docs/results/models_envelope), its YAML kept as it was:
+#     python train.py --algo sac --conf-file agents/hyperparams/sac_envelope_asymmetric.yml
+#   the nominal-only run (the default before issue 18, 40k decisions, 10 seeds: band-peak tip
+#   IQM -27.6 % at the nominal point; docs/results/models):
+#     python train.py --algo sac --conf-file agents/hyperparams/sac_envelope_asymmetric.yml \
+#       --total-timesteps 40000 --hyperparams policy="'MlpPolicy'" policy_kwargs="'dict(net_arch=[64, 64])'" \
+#       --env-kwargs contexts=None observe_context=false reward_normalization=None
+#   the same 60k decisions on the identifying table (docs/results/models_identify_rs03):
+#     python train.py --algo sac --total-timesteps 60000
 damper_env/SemiActiveDamperCycle-v0:
   env_kwargs:
     resonance_fraction: 0.5
@@ -54,8 +66,11 @@ damper_env/SemiActiveDamperCycle-v0:
     contexts: envelope
     reward_normalization: excitation
     observe_context: true
-  n_timesteps: 60000
-  policy: 'AsymmetricMlpPolicy'
+    feedforward: identify_lookup
+    reward_blades: max
+    residual_scale: 0.03
+  n_timesteps: 30000
+  policy: 'ResidualMlpPolicy'
   n_envs: 1
   learning_rate: 1.0e-3
   buffer_size: 100000
@@ -67,4 +82,5 @@ damper_env/SemiActiveDamperCycle-v0:
   gradient_steps: 1
   ent_coef: 'auto'
   use_sde: False
-  policy_kwargs: "dict(actor_hidden_dims=4, net_arch=[64, 64])"
+  policy_kwargs: "dict(initial_std=0.02, actor_delay=5000, actor_hidden_dims=4, net_arch=[64, 64])"
+  target_entropy: -20.0
