@@ -97,6 +97,7 @@ CONTEXT_ORACLE = "benchmarks/results_context_oracle.json"
 IDENTIFY = "benchmarks/results_identify_contexts.json"
 BOUNDED = "benchmarks/results_bounded_residual.json"
 DEFAULT_RUN = "benchmarks/results_default_run.json"
+RESIDUAL_GAIN = "benchmarks/results_residual_gain.json"
 SCREEN = "benchmarks/results_evaluate_screen.json"
 ENVELOPE = "docs/results/envelope/summary.json"
 ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
@@ -533,6 +534,11 @@ def default_run() -> str:
     return bounded_residual(DEFAULT_RUN, "SAC default")
 
 
+def residual_gain() -> str:
+    """The default with the residual scaled by the table's gain (``residual_gain=True``)."""
+    return bounded_residual(RESIDUAL_GAIN, "the default with residual_gain=True")
+
+
 def bounded_residual(path: str = BOUNDED, label: str = "bounded residual, 60k decisions") -> str:
     d = load(path)
     oracle = load(CONTEXT_ORACLE)["contexts"]
@@ -839,6 +845,7 @@ TABLES = {
     "identify-contexts": identify_contexts,
     "bounded-residual": bounded_residual,
     "default-run": default_run,
+    "residual-gain": residual_gain,
     "learning-pilots": learning_pilots,
     "objective-mismatch": objective_mismatch,
     "exploration-noise": exploration_noise,
@@ -872,6 +879,7 @@ SOURCES = {
     "identify-contexts": [IDENTIFY, CONTEXT_ORACLE],
     "bounded-residual": [BOUNDED, CONTEXT_ORACLE],
     "default-run": [DEFAULT_RUN, CONTEXT_ORACLE],
+    "residual-gain": [RESIDUAL_GAIN, CONTEXT_ORACLE],
     "learning-pilots": [PILOTS23, LOOKUP, IDENTIFY],
     "objective-mismatch": [MISMATCH],
     "exploration-noise": [NOISE],

@@ -148,11 +148,12 @@ def _returns(path: str) -> tuple[str, dict]:
     from agents import training
     from agents.policies import ConstantPolicy
     from agents.training.baseline import passive_eval_return
+    from damper_env.envs.feedforward import RESIDUAL_KWARGS
 
     torch.set_num_threads(1)
     cfg = _config(path)
     kw, env_id, seed = cfg["env_kwargs"], cfg["env_id"], cfg["seed"] + training.EVAL_SEED_OFFSET
-    plain = {k: v for k, v in kw.items() if k not in ("feedforward", "residual_scale")}
+    plain = {k: v for k, v in kw.items() if k not in RESIDUAL_KWARGS}
 
     def venv(kwargs):
         return training.make_envs(2, seed, kwargs, "native", evaluation=True, env_id=env_id)[0]

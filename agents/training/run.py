@@ -24,6 +24,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from damper_env.envs.feedforward import RESIDUAL_KWARGS
+
 from .baseline import passive_eval_return
 from .envs import DEFAULT_ENV_ID, EVAL_SEED_OFFSET, env_ids, make_envs, short_env_name
 from .hyperparams import ConfigError, check_hyperparams, load_hyperparams
@@ -222,7 +224,7 @@ class TrainingRun:
         played in the same evaluation episodes of the env without the table."""
         kwargs = self.env_kwargs
         if kwargs.get("feedforward") is not None:
-            kwargs = {k: v for k, v in kwargs.items() if k not in ("feedforward", "residual_scale")}
+            kwargs = {k: v for k, v in kwargs.items() if k not in RESIDUAL_KWARGS}
             eval_env, _ = make_envs(2, self.seed + EVAL_SEED_OFFSET, kwargs, self.vec_env, evaluation=True,
                                     env_id=self.env_id)
         return passive_eval_return(self.env_id, kwargs, eval_env, self.eval_episodes)

@@ -18,7 +18,7 @@ from ..physics.fields import MEAS
 from ..physics.params import check_real
 from ..physics.stress import STRESS_REF, root_dofs, root_stress_coefficients
 from .actions import action_for_load, load_for_action
-from .config import OBS_BOUND, PLATFORM_REF, TIP_REF, EnvConfig
+from .config import OBS_BOUND, PLATFORM_REF, TIP_REF, EnvConfig, check_bool
 from .contexts import CONTEXT_NAMES
 from .cycle import (
     FEATURE_BOUND,
@@ -103,7 +103,8 @@ class CycleBatch:
     model, then one for the features), and the arrays below hold each env's last cycle."""
 
     def __init__(self, cfg: EnvConfig, n_env: int, harmonics: int, effort_weight: float, stress_weight: float,
-                 level_normalized: bool, feedforward=None, reward_blades: str = "sum", residual_scale: float = 1.0):
+                 level_normalized: bool, feedforward=None, reward_blades: str = "sum", residual_scale: float = 1.0,
+                 residual_gain: bool = False):
         self.cfg = cfg
         self.n_env = n_env
         self.harmonics = harmonics
@@ -170,6 +171,11 @@ class CycleBatch:
         if self.residual_scale != 1.0 and (self.feedforward is None or self.learned_gain):
             raise ValueError(f"residual_scale={residual_scale!r} bounds a residual on a feedforward table; it takes "
                              f"1.0 with feedforward={feedforward!r}, whose action is not a residual")
+        #: the residual times the table's gain too (its loads then scale with the level, as the table's)
+        self.residual_gain = check_bool("residual_gain", residual_gain)
+        if self.residual_gain and not (self.identifying or (self.adaptive and not self.learned_gain)):
+            raise ValueError(f"residual_gain=True scales the residual by the gain of a table that scales its loads "
+                             f"('identify_lookup' or 'adaptive_lookup'); got feedforward={feedforward!r:.60}")
         self.ff_gain = np.ones(n)
         self.ff_level = np.ones(n)  # the last level estimate
         self.ff_amplitude = np.zeros((n, LEVEL_AVERAGE))
@@ -237,6 +243,8 @@ class CycleBatch:
             self.clip_load[rows] = self.ff_gain[rows] * self.sim.max_load
         if self.residual_scale != 1.0:
             a = self.residual_scale * a
+        if self.residual_gain:  # a change g * da of the action is g times da's loads (scaled_actions)
+            a = self.ff_gain[rows][:, None] * a
         return np.clip(ff + a, -1.0, 1.0)
 
     def passive_action(self, i: int = 0) -> np.ndarray:

@@ -45,7 +45,7 @@ class DamperCycleVectorEnv(BatchedVectorEnv):
     def __init__(self, num_envs: int = 1, max_episode_steps: int | None = CYCLE_MAX_EPISODE_STEPS,
                  render_mode: str | None = None, harmonics: int = 2, effort_weight: float = 0.0,
                  stress_weight: float = 0.0, level_normalized: bool = False, feedforward=None, reward_blades: str = "sum",
-                 residual_scale: float = 1.0, **kwargs: Any):
+                 residual_scale: float = 1.0, residual_gain: bool = False, **kwargs: Any):
         checked = self._checked(num_envs, max_episode_steps, render_mode)
         if "control_period" in kwargs:
             raise TypeError("control_period is fixed at 1 ms in the per-cycle env; it is not an argument")
@@ -58,7 +58,7 @@ class DamperCycleVectorEnv(BatchedVectorEnv):
         if kwargs.get("excitation_frequency") is not None:
             check_real("excitation_frequency", kwargs["excitation_frequency"], MIN_FREQUENCY, None, low_open=False)
         self.batch = CycleBatch(self.cfg, checked[0], harmonics, effort_weight, stress_weight, level_normalized,
-                                feedforward, reward_blades, residual_scale)
+                                feedforward, reward_blades, residual_scale, residual_gain)
         self.sim = self.batch.sim
         self.harmonics = harmonics
         self._setup(*checked, spaces.Box(-1.0, 1.0, shape=(self.batch.n_agent,), dtype=np.float32), self.batch.space)

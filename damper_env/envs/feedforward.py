@@ -40,7 +40,12 @@ __all__ = ["LOOKUP_TABLE_PATH", "LEVEL_CALIBRATION_PATH", "CONTEXT_ESTIMATOR_PAT
            "FeedforwardTable", "LevelAdaptiveTable", "ContextEstimator", "ContextIdentifyingTable", "ID_CYCLES",
            "load_context_estimator", "load_library",
            "load_schedule_table", "schedule_table", "feedforward_table", "fixed_gain_table", "gain_for_action",
-           "scaled_actions", "load_level_calibration", "schedule_waveform", "clipped_schedule", "feasible_schedule"]
+           "scaled_actions", "load_level_calibration", "schedule_waveform", "clipped_schedule", "feasible_schedule",
+           "RESIDUAL_KWARGS"]
+
+#: the per-cycle env's arguments that make its action a residual on a table: without them it plays
+#: the bare action (training's passive reference drops them)
+RESIDUAL_KWARGS = ("feedforward", "residual_scale", "residual_gain")
 
 #: the nominal lookup table (its rows: frequency_hz, schedule_N), written by agents.schedule_oracle --lookup
 LOOKUP_TABLE_PATH = Path(__file__).with_name("data") / "lookup_schedules.json"

@@ -95,7 +95,10 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     ``clip(table action at the nearest table frequency + action, -1, 1)``, so the zero
     action plays the table (``damper_env.envs.feedforward``). ``residual_scale`` s in (0, 1]
     bounds the residual: each decision plays ``clip(table action + s clip(action, -1, 1), -1, 1)``
-    (s = 1, the default, is the plain sum). The observation's previous action is the one played.
+    (s = 1, the default, is the plain sum). With ``residual_gain=True`` and a table that scales its
+    loads by a gain g (``"identify_lookup"``, ``"adaptive_lookup"``) the residual is g s action, so
+    its loads scale with the level as the table's do (default False). The observation's previous
+    action is the one played.
 
     ## Observation Space
     ``Box(low, high, (17,), float32)`` for H = 2 (``13 + 2 H`` in general). All harmonic
@@ -206,7 +209,8 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     ``stress_weight`` (>= 0, default 0), ``level_normalized`` (a bool, default False; see
     Observation Space), ``feedforward`` (None, ``"lookup"`` or a dict {frequency Hz:
     {"mean": N, "cos": [N, ...], "sin": [N, ...]}}; see Action Space), ``residual_scale`` (in
-    (0, 1], default 1; only with a ``feedforward`` table), the 1 ms env's
+    (0, 1], default 1; only with a ``feedforward`` table), ``residual_gain`` (a bool, default
+    False; only with a table that scales its loads), the 1 ms env's
     ``contexts``, ``observe_context``, ``reward_blades`` (``"sum"`` or ``"max"``, see
     Rewards) and
     ``reward_normalization`` (with ``"excitation"`` the vibration and stress terms are
@@ -243,6 +247,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
         feedforward=None,
         reward_blades: str = "sum",
         residual_scale: float = 1.0,
+        residual_gain: bool = False,
         render_mode: str | None = None,
     ):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -263,7 +268,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
             check_real("excitation_frequency", excitation_frequency, MIN_FREQUENCY, None, low_open=False)
         self.render_mode = render_mode
         self.batch = CycleBatch(self.cfg, 1, self.harmonics, self.effort_weight, self.stress_weight,
-                                self.level_normalized, feedforward, self.reward_blades, residual_scale)
+                                self.level_normalized, feedforward, self.reward_blades, residual_scale, residual_gain)
         self.sim = self.batch.sim
         self.frequency_band = self.cfg.frequency_band
         self.action_space = spaces.Box(-1.0, 1.0, shape=(self.batch.n_agent,), dtype=np.float32)

@@ -159,3 +159,35 @@ def test_checkers_pass():
 
     check_env(gym.make(CYCLE_ENV_ID, feedforward="identify_lookup", contexts="envelope").unwrapped,
               skip_render_check=True)
+
+
+def test_residual_gain_scales_the_residual_by_the_table_gain():
+    """With residual_gain=True the played residual is the table's gain g times the plain one (its
+    loads scale with the level, as the table's do); both are read from the played action (the
+    batch's ``prev``) against the zero residual's, after the probe."""
+    ctx = {"excitation_amplitude": 60.0, "friction_coefficient": 0.4, "contact_stiffness": 1.2e8}
+    kw = dict(excitation_frequency=23.5, contexts=ctx, feedforward="identify_lookup", residual_scale=0.03)
+    envs = [gym.make(CYCLE_ENV_ID, residual_gain=flag, **kw).unwrapped for flag in (False, False, True)]
+    for e in envs:
+        e.reset(seed=3)
+    zero = np.zeros(5, np.float32)
+    for _ in range(ID_CYCLES):
+        for e in envs:
+            *_, info = e.step(zero)
+    a = np.array([0.5, -0.4, 0.3, 0.2, -0.6], np.float32)
+    for e, act in zip(envs, (zero, a, a)):
+        *_, info = e.step(act)
+    g = info["feedforward_gain"]
+    assert 0.2 < g < 0.5  # 60 N/m on a table built at 200 N/m
+    plain, scaled = envs[1].batch.prev[0] - envs[0].batch.prev[0], envs[2].batch.prev[0] - envs[0].batch.prev[0]
+    np.testing.assert_allclose(plain, 0.03 * a.astype(float), rtol=1e-12)
+    np.testing.assert_allclose(scaled, g * plain, rtol=1e-12)
+
+
+@pytest.mark.parametrize("kw, match", [
+    ({"feedforward": "lookup", "residual_gain": True}, r"residual_gain=True scales the residual by the gain.*'lookup'"),
+    ({"feedforward": "identify_lookup", "residual_gain": "False"}, r"residual_gain='False' must be a bool"),
+])
+def test_bad_residual_gain_is_refused(kw, match):
+    with pytest.raises((ValueError, TypeError), match=match):
+        gym.make(CYCLE_ENV_ID, **kw)
