@@ -68,7 +68,8 @@ def test_passive_return_of_a_feedforward_run_is_the_passive_damper_s(tmp_path):
     run = TrainingRun(algo="sac", seed=7, env_id=CYCLE, total_timesteps=64, log_dir=str(tmp_path),
                       env_kwargs={**kw, "feedforward": "lookup"}, eval_episodes=2,
                       hyperparams={"learning_starts": 32, "batch_size": 16}, progress=False).setup()
-    plain = {k: v for k, v in run.env_kwargs.items() if k != "feedforward"}  # the YAML's env_kwargs, merged
+    # the YAML's env_kwargs, merged, without the table and the residual's bounds on it
+    plain = {k: v for k, v in run.env_kwargs.items() if k not in ("feedforward", "residual_scale", "residual_gain")}
     expected = _by_hand(CYCLE, plain, 7 + training.EVAL_SEED_OFFSET)
     assert run.config["passive_eval_return"] == pytest.approx(expected, rel=1e-6)
     assert run.config["env_kwargs"]["feedforward"] == "lookup"
