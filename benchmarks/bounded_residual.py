@@ -42,27 +42,17 @@ NOMINAL = ROOT / "docs" / "results" / "summary.json"
 IDENTIFY = ROOT / "benchmarks" / "results_identify_contexts.json"
 
 
-def _peak(args) -> tuple[str, int, float]:
-    """(model, job key, band peak m). The key: -1 for the nominal 48-frequency grid, the index
-    of a ``CONTEXT_GRID`` context, or a held-out context's index plus ``HELD``; ``ctx`` is given
-    for the held-out ones."""
+def _peak(args) -> tuple[str, object, float]:
+    """(model, job key, band peak m) of the model at ``ctx``, on ``evaluate.py``'s 48-frequency
+    grid if ``nominal_grid``, else on the envelope grid."""
     from agents.evaluation import EvalSettings
-    from agents.evaluation.contexts import CONTEXT_GRID, context_frequency_grid
+    from agents.evaluation.contexts import context_frequency_grid
     from agents.evaluation.models import evaluate_model
     from agents.evaluation.protocol import frequency_grid
 
-    path, c, ctx = args
-    if c < 0:
-        f, b = frequency_grid()
-        ctx = next(x for x, split in CONTEXT_GRID if split == "nominal")
-    else:
-        f, b = context_frequency_grid()
-        ctx = CONTEXT_GRID[c][0] if c < HELD else ctx
-    return path, c, float(evaluate_model(path, f, b, EvalSettings(), "m", context=ctx).band_peak)
-
-
-#: job keys of the held-out contexts start here
-HELD = 1000
+    path, key, ctx, nominal_grid = args
+    f, b = frequency_grid() if nominal_grid else context_frequency_grid()
+    return path, key, float(evaluate_model(path, f, b, EvalSettings(), "m", context=ctx).band_peak)
 
 
 def main(argv=None) -> dict:
@@ -85,8 +75,10 @@ def main(argv=None) -> dict:
     identify, held = identify_all["contexts"], identify_all.get("held_out", [])
     nominal_ref = {c["name"]: c for c in json.loads(NOMINAL.read_text())["controllers"]}["passive_optimum"][
         "band_peak_tip_amplitude_m"]
-    jobs = [(p, c, None) for p in paths for c in (-1, *range(len(CONTEXT_GRID)))]
-    jobs += [(p, HELD + j, h["context"]) for p in paths for j, h in enumerate(held)]
+    nominal_ctx = next(x for x, split in CONTEXT_GRID if split == "nominal")
+    jobs = [(p, -1, nominal_ctx, True) for p in paths]
+    jobs += [(p, c, ctx, False) for p in paths for c, (ctx, _) in enumerate(CONTEXT_GRID)]
+    jobs += [(p, ("held", j), h["context"], False) for p in paths for j, h in enumerate(held)]
     with ProcessPoolExecutor(args.workers) as ex:
         peaks = {(p, c): v for p, c, v in ex.map(_peak, jobs)}
     out = {"models": args.models, "seeds": seeds, "contexts": []}
@@ -111,11 +103,11 @@ def main(argv=None) -> dict:
     out["held_out_contexts"] = []
     for j, h in enumerate(held):
         ref = h["passive"]["band_peak_m"]
-        v = [100.0 * (peaks[(p, HELD + j)] / ref - 1.0) for p in paths]
+        v = [100.0 * (peaks[(p, ("held", j))] / ref - 1.0) for p in paths]
         out["held_out_contexts"].append({"context": h["context"], "split": "held_out", "per_seed_pct": v,
                                 "vs_passive_optimum_pct": iqm_summary(v),
                                 "vs_fixed_design_pct": iqm_summary(
-                                    [100.0 * (peaks[(p, HELD + j)] / h["fixed_design_band_peak_m"] - 1.0) for p in paths]),
+                                    [100.0 * (peaks[(p, ("held", j))] / h["fixed_design_band_peak_m"] - 1.0) for p in paths]),
                                 "every_seed_beats_the_passive_optimum": bool(max(v) < 0.0),
                                 "table_alone_pct": h["vs_passive_optimum_pct"]})
     for split in ("interpolation", "extrapolation", "held_out"):

@@ -10,6 +10,7 @@ bootstrap CI, worst seed) per context, and over a split of the mean over its con
 from __future__ import annotations
 
 import csv
+import functools
 import json
 from pathlib import Path
 
@@ -54,8 +55,14 @@ EARLIER_DEFAULT_SUMMARY = "docs/results/envelope_asymmetric_run/summary.json"
 def earlier_default_iqm(root: Path, ctx: dict) -> float:
     """The earlier envelope default's IQM band peak at ``ctx``, % against that context's passive
     optimum (``EARLIER_DEFAULT_SUMMARY`` under ``root``)."""
-    entries = json.loads((Path(root) / EARLIER_DEFAULT_SUMMARY).read_text())["contexts"]
+    entries = _summary_contexts(Path(root) / EARLIER_DEFAULT_SUMMARY)
     return float(context_entry(entries, ctx)["groups"]["sac"]["vs_passive_optimum_pct"]["iqm"])
+
+
+@functools.cache
+def _summary_contexts(path: Path) -> list:
+    """A committed summary's ``contexts``, read once per process (the file is about 10 MB)."""
+    return json.loads(path.read_text())["contexts"]
 
 
 def collect_contexts(plan, results: dict) -> list[dict]:
