@@ -42,6 +42,17 @@ NOMINAL = ROOT / "docs" / "results" / "summary.json"
 IDENTIFY = ROOT / "benchmarks" / "results_identify_contexts.json"
 
 
+def identify_results(models: list[str]) -> Path:
+    """The table-alone results (``benchmarks/identify_contexts.py``) of the models' identifying table:
+    ``results_identify_contexts.json`` for ``identify_lookup``, ``..._mu_k.json`` for ``identify_lookup_mu_k``."""
+    import yaml
+
+    ffs = {yaml.safe_load((Path(p).parent / "config.yml").read_text())["env_kwargs"].get("feedforward") for p in models}
+    if len(ffs) != 1 or not str(next(iter(ffs))).startswith("identify_lookup"):
+        raise SystemExit(f"error: the models' feedforward must be one identifying table; got {sorted(map(str, ffs))}")
+    return IDENTIFY.with_name(f"results_identify_contexts{next(iter(ffs)).removeprefix('identify_lookup')}.json")
+
+
 def _peak(args) -> tuple[str, object, float]:
     """(model, job key, band peak m) of the model at ``ctx``, on ``evaluate.py``'s 48-frequency
     grid if ``nominal_grid``, else on the envelope grid."""
@@ -71,7 +82,7 @@ def main(argv=None) -> dict:
         raise SystemExit(f"error: no sac_seed*/model.zip under --models {args.models}")
     seeds = [int(Path(p).parent.name.removeprefix("sac_seed")) for p in paths]
     summary = json.loads(ENVELOPE.read_text())
-    identify_all = json.loads(IDENTIFY.read_text())
+    identify_all = json.loads(identify_results(paths).read_text())
     identify, held = identify_all["contexts"], identify_all.get("held_out", [])
     nominal_ref = {c["name"]: c for c in json.loads(NOMINAL.read_text())["controllers"]}["passive_optimum"][
         "band_peak_tip_amplitude_m"]

@@ -1,8 +1,8 @@
 """The identifying table across the envelope: a blind controller that infers the context.
 
-    python benchmarks/identify_contexts.py [--out benchmarks/results_identify_contexts.json] [--workers 2]
+    python benchmarks/identify_contexts.py [--feedforward identify_lookup] [--out ...] [--workers 2]
 
-``feedforward="identify_lookup"`` of the per-cycle env with the zero residual
+``feedforward="identify_lookup"`` (or ``--feedforward identify_lookup_mu_k``, its larger library) of the per-cycle env with the zero residual
 (``damper_env.envs.feedforward.ContextIdentifyingTable``): the nominal table for the first
 ``ID_CYCLES`` decisions, then the library's table nearest to the context that the estimator
 (``python -m agents.context_estimator``) infers from those cycles, scaled to the estimated level.
@@ -44,7 +44,13 @@ SHIFT_HZ = 0.025
 HELD_OUT_SEED = 7
 
 
-def _identify(ctx: dict, freqs, in_band) -> dict:
+def results_path(feedforward: str = "identify_lookup") -> Path:
+    """This benchmark's output for the identifying table ``feedforward`` (a name of ``LIBRARIES``)."""
+    tail = feedforward.removeprefix("identify_lookup")
+    return ROOT / "benchmarks" / f"results_identify_contexts{tail}.json"
+
+
+def _identify(ctx: dict, freqs, in_band, feedforward: str) -> dict:
     """Band peak, per-frequency tips, estimates and tables of the identifying table at ``ctx``."""
     from agents.evaluation import EvalSettings
     from agents.evaluation.rollouts import evaluate_cycle_policy
@@ -52,7 +58,7 @@ def _identify(ctx: dict, freqs, in_band) -> dict:
     from damper_env.envs.cycle_vector import DamperCycleVectorEnv
     from damper_env.envs.feedforward import ESTIMATED_CONTEXT, ID_CYCLES
 
-    kw = {"contexts": ctx, "feedforward": "identify_lookup"}
+    kw = {"contexts": ctx, "feedforward": feedforward}
     zero = ConstantPolicy(np.zeros(5))
     fr = evaluate_cycle_policy(zero, freqs, in_band, EvalSettings(), kw)
     # the estimates: the same envs' first ID_CYCLES decisions (the evaluation's seed and start)
@@ -115,14 +121,14 @@ def _passive_walk(ctx: dict, freqs, in_band) -> dict:
 
 
 def _held_out(args) -> dict:
-    ctx, fixed_kg = args
+    ctx, fixed_kg, ff = args
     from agents.evaluation.contexts import context_frequency_grid
 
     f, b = context_frequency_grid()
     from agents.evaluation import EvalSettings
     from agents.evaluation.rollouts import evaluate_passive
 
-    r = {"context": ctx, "identifying": _identify(ctx, f, b), "passive": _passive_walk(ctx, f, b)}
+    r = {"context": ctx, "identifying": _identify(ctx, f, b, ff), "passive": _passive_walk(ctx, f, b)}
     r["fixed_design_band_peak_m"] = float(evaluate_passive(fixed_kg, f, b, EvalSettings(),
                                                            {"contexts": ctx}).band_peak)
     r["vs_passive_optimum_pct"] = 100.0 * (r["identifying"]["band_peak_m"] / r["passive"]["band_peak_m"] - 1.0)
@@ -131,22 +137,29 @@ def _held_out(args) -> dict:
 
 
 def _context(args) -> dict:
-    ctx, mass = args
+    ctx, mass, ff = args
     from agents.evaluation.contexts import context_frequency_grid
 
     f, b = context_frequency_grid()
-    return {"grid": _identify(ctx, f, b), "shifted": _identify(ctx, f + SHIFT_HZ, b),
+    return {"grid": _identify(ctx, f, b, ff), "shifted": _identify(ctx, f + SHIFT_HZ, b, ff),
             "shifted_passive": _passive_best(ctx, mass, f + SHIFT_HZ, b)}
 
 
 def main(argv=None) -> dict:
     ap = argparse.ArgumentParser(description=(__doc__ or "").strip().splitlines()[0])
-    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_identify_contexts.json"))
+    from damper_env.envs.feedforward import LIBRARIES
+
+    ap.add_argument("--feedforward", default="identify_lookup", choices=sorted(LIBRARIES),
+                    help="the identifying table (its library; default: %(default)s)")
+    ap.add_argument("--out", default=None, help="default: benchmarks/results_identify_contexts.json for "
+                                                "identify_lookup, results_identify_contexts_mu_k.json for identify_lookup_mu_k")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--held-out", type=int, default=16, help="contexts drawn inside the envelope (default: %(default)s)")
     args = ap.parse_args(argv)
     if args.held_out < 0:
         ap.error(f"--held-out={args.held_out} must be >= 0")
+    ff = args.feedforward
+    out_path = Path(args.out) if args.out else results_path(ff)
     from agents.context_estimator import sample_contexts
     from agents.evaluation.context_report import context_entry, earlier_default_iqm
     from agents.evaluation.contexts import CONTEXT_GRID
@@ -159,9 +172,9 @@ def main(argv=None) -> dict:
     entries = [context_entry(committed, c) for c, _ in CONTEXT_GRID]
     held = sample_contexts(args.held_out, HELD_OUT_SEED) if args.held_out else []
     with ProcessPoolExecutor(args.workers) as ex:
-        found = list(ex.map(_context, [(c, e["passive_optimum_kg"]) for (c, _), e in zip(CONTEXT_GRID, entries)]))
-        held_rows = list(ex.map(_held_out, [(c, fixed_kg) for c in held]))
-    out = {"shift_hz": SHIFT_HZ, "fixed_design_kg": fixed_kg, "contexts": [], "held_out": held_rows,
+        found = list(ex.map(_context, [(c, e["passive_optimum_kg"], ff) for (c, _), e in zip(CONTEXT_GRID, entries)]))
+        held_rows = list(ex.map(_held_out, [(c, fixed_kg, ff) for c in held]))
+    out = {"feedforward": ff, "shift_hz": SHIFT_HZ, "fixed_design_kg": fixed_kg, "contexts": [], "held_out": held_rows,
            "held_out_seed": HELD_OUT_SEED}
     for (ctx, split), e, r in zip(CONTEXT_GRID, entries, found):
         ref = e["passive_optimum_band_peak_m"]
@@ -205,10 +218,10 @@ def main(argv=None) -> dict:
         out["held_out_vs_fixed_design_mean_pct"] = float(np.mean([r["vs_fixed_design_pct"] for r in held_rows]))
         print(f"held out: mean {out['held_out_mean_pct']:+.1f} %, worst {out['held_out_worst_pct']:+.1f} %")
     out["wall_time_s"] = round(time.time() - t0, 1)
-    Path(args.out).write_text(json.dumps(out, indent=1))
+    out_path.write_text(json.dumps(out, indent=1))
     print(f"interpolation: mean {out['interpolation_mean_pct']:+.1f} %, worst {out['interpolation_worst_pct']:+.1f} %; "
           f"shifted grid: mean {out['interpolation_shifted_mean_pct']:+.1f} %, worst "
-          f"{out['interpolation_shifted_worst_pct']:+.1f} %. wrote {args.out} in {out['wall_time_s']} s")
+          f"{out['interpolation_shifted_worst_pct']:+.1f} %. wrote {out_path} in {out['wall_time_s']} s")
     return out
 
 

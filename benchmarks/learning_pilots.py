@@ -105,14 +105,14 @@ def _table_column(cfg: dict) -> str:
 def _table_feedforward(cfg: dict) -> str:
     """The ``feedforward`` whose zero action is the run's table alone."""
     ff = cfg["env_kwargs"].get("feedforward")
-    return ff if ff in ("adaptive_lookup", "identify_lookup") else "lookup"
+    return ff if ff in ("adaptive_lookup", "identify_lookup", "identify_lookup_mu_k") else "lookup"
 
 
 def _table_alone_pct(cfg: dict, lookup: list, identify: list, ctx: dict) -> float:
     """The run's table alone at ``ctx``, against that context's passive optimum."""
     from agents.evaluation.context_report import context_entry
 
-    if _table_feedforward(cfg) == "identify_lookup":
+    if _table_feedforward(cfg).startswith("identify_lookup"):
         return context_entry(identify, ctx)["vs_passive_optimum_pct"]
     return context_entry(lookup, ctx)[_table_column(cfg)]["vs_passive_optimum_pct"]
 

@@ -66,9 +66,10 @@ damper_env/SemiActiveDamperCycle-v0:
     contexts: envelope
     reward_normalization: excitation
     observe_context: true
-    feedforward: identify_lookup
+    feedforward: identify_lookup_mu_k
     reward_blades: max
     residual_scale: 0.03
+    residual_gain: true
   n_timesteps: 30000
   policy: 'ResidualMlpPolicy'
   n_envs: 1

@@ -151,11 +151,11 @@ class CycleBatch:
         #: (m) and its ceiling of the commanded load (N; max_load unless the table lowers it)
         self.adaptive = isinstance(self.feedforward, LevelAdaptiveTable)
         self.learned_gain = self.adaptive and self.feedforward.learned
-        #: ``identify_lookup``: each env's observations of its first cycles, its context estimate
+        #: ``identify_lookup`` (and ``identify_lookup_mu_k``): each env's observations of its first cycles, its context estimate
         #: (NaN until identified), its library table (-1: the nominal one) and that table's action
         self.identifying = isinstance(self.feedforward, ContextIdentifyingTable)
         if self.identifying and (level_normalized or harmonics != 2):
-            raise ValueError(f"feedforward='identify_lookup' reads the observations of harmonics=2 and "
+            raise ValueError(f"feedforward={feedforward!r} reads the observations of harmonics=2 and "
                              f"level_normalized=False (got harmonics={harmonics}, level_normalized={level_normalized})")
         self.id_obs = np.zeros((n, ID_CYCLES + 1, self.space.shape[0]))
         self.ff_estimate = np.full((n, len(ESTIMATED_CONTEXT)), np.nan)
@@ -175,7 +175,7 @@ class CycleBatch:
         self.residual_gain = check_bool("residual_gain", residual_gain)
         if self.residual_gain and not (self.identifying or (self.adaptive and not self.learned_gain)):
             raise ValueError(f"residual_gain=True scales the residual by the gain of a table that scales its loads "
-                             f"('identify_lookup' or 'adaptive_lookup'); got feedforward={feedforward!r:.60}")
+                             f"('identify_lookup', 'identify_lookup_mu_k' or 'adaptive_lookup'); got feedforward={feedforward!r:.60}")
         self.ff_gain = np.ones(n)
         self.ff_level = np.ones(n)  # the last level estimate
         self.ff_amplitude = np.zeros((n, LEVEL_AVERAGE))

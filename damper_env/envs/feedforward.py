@@ -20,7 +20,9 @@ number ``gain_for_action`` maps to g, and each decision plays the table times g.
 ``feedforward="identify_lookup"`` (``ContextIdentifyingTable``) plays the nominal table for
 ``ID_CYCLES`` decisions, estimates the context (excitation level, mu, contact stiffness) from
 the observations of those cycles with ``ContextEstimator``, and then plays the table of its
-library nearest to the estimate, scaled to the estimated level.
+library nearest to the estimate, scaled to the estimated level. Its library holds the nominal table
+and tables across mu at k = 1e8 N/m; ``feedforward="identify_lookup_mu_k"`` is the same controller
+with tables at a lower contact stiffness too (``LIBRARIES``).
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ from .contexts import nominal_context
 
 __all__ = ["LOOKUP_TABLE_PATH", "LEVEL_CALIBRATION_PATH", "CONTEXT_ESTIMATOR_PATH", "LIBRARY_DIR", "FEEDFORWARD_NAMES",
            "FeedforwardTable", "LevelAdaptiveTable", "ContextEstimator", "ContextIdentifyingTable", "ID_CYCLES",
-           "load_context_estimator", "load_library",
+           "load_context_estimator", "load_library", "LIBRARIES",
            "load_schedule_table", "schedule_table", "feedforward_table", "fixed_gain_table", "gain_for_action",
            "scaled_actions", "load_level_calibration", "schedule_waveform", "clipped_schedule", "feasible_schedule",
            "RESIDUAL_KWARGS"]
@@ -58,7 +60,17 @@ CONTEXT_ESTIMATOR_PATH = Path(__file__).with_name("data") / "context_estimator.j
 LIBRARY_DIR = Path(__file__).with_name("data") / "library"
 #: the named tables that ``feedforward`` accepts (``adaptive_lookup``: the same table, level-adaptive)
 FEEDFORWARD_NAMES = {"lookup": LOOKUP_TABLE_PATH, "adaptive_lookup": LOOKUP_TABLE_PATH, "gain_lookup": LOOKUP_TABLE_PATH,
-                     "identify_lookup": LOOKUP_TABLE_PATH}
+                     "identify_lookup": LOOKUP_TABLE_PATH, "identify_lookup_mu_k": LOOKUP_TABLE_PATH}
+#: the identifying tables' libraries besides the nominal table: the file names (in LIBRARY_DIR,
+#: without ``.json``) of each name's tables. A name's library never changes once models are trained
+#: on it; a larger library is a new name. ``identify_lookup``: mu 0.3-0.6 at k = 1e8 N/m.
+#: ``identify_lookup_mu_k`` adds mu 0.3, 0.45 and 0.6 at k = 0.5e8 N/m, the envelope's softest
+#: contact (its edge; no context of the evaluation grid has it), where the tables at 1e8 N/m fell
+#: furthest short of the context's optimum, and it chooses with LIBRARY_DOWN_FACTOR and
+#: LIBRARY_STIFFER_FACTOR
+_MU_K1 = ("a200_mu030_k1.0e8", "a200_mu040_k1.0e8", "a200_mu050_k1.0e8", "a200_mu060_k1.0e8")
+LIBRARIES = {"identify_lookup": _MU_K1,
+             "identify_lookup_mu_k": _MU_K1 + ("a200_mu030_k5.0e7", "a200_mu045_k5.0e7", "a200_mu060_k5.0e7")}
 #: ``feedforward="gain_lookup"``: the agent's action is one number a in [-1, 1], the table's gain
 #: g = GAIN_ACTION_MIN ** ((1 - a) / 2), log-uniform over [GAIN_ACTION_MIN, 1]
 GAIN_ACTION_MIN = 0.1
@@ -251,6 +263,19 @@ ESTIMATED_CONTEXT = ("excitation_amplitude", "friction_coefficient", "contact_st
 LIBRARY_MU_SCALE = 0.1
 LIBRARY_STIFFNESS_FACTOR = 2.0
 LIBRARY_LEVEL_FACTOR = 1.5
+#: ``identify_lookup_mu_k`` weighs scaling a table down too, by a factor LIBRARY_DOWN_FACTOR of the
+#: excess: the response is exact under scaling, but the table is not optimal at the lower level. A
+#: table built at A_t is the optimum under the actuator's ceiling at A_t, and scaled by g it keeps
+#: the ceiling g x 23.7 kN, a tighter constraint than the actuator's at the lower level. So of two
+#: tables equally near in (mu, k), the lowest one at or above the level is the least constrained
+#: (``identify_lookup`` scales down for free: it then picks the 200 N/m table over the nominal one
+#: at the nominal point whenever the estimate is a hair above 120 N/m)
+LIBRARY_DOWN_FACTOR = 4.0
+#: ``identify_lookup_mu_k`` weighs a table built at a softer contact than the estimate's by this
+#: factor instead of LIBRARY_STIFFNESS_FACTOR: a soft table on a stiffer contact costs more than
+#: a stiff one on a softer contact. Chosen on validation contexts (``benchmarks/library_rule.py``:
+#: 14 soft contacts of Sobol seed 13, none of the grid's, the held-out ones' or the estimator's)
+LIBRARY_STIFFER_FACTOR = 1.5
 
 
 @dataclass(frozen=True, eq=False)
@@ -312,11 +337,11 @@ def load_context_estimator(path=CONTEXT_ESTIMATOR_PATH) -> ContextEstimator:
                                                   float(d["reference"]["contact_stiffness"])))
 
 
-def load_library(directory=LIBRARY_DIR) -> list[tuple[dict, dict]]:
-    """[(context, table {frequency Hz: schedule})] of every table file in ``directory``, by name."""
+def load_library(name: str = "identify_lookup", directory=LIBRARY_DIR) -> list[tuple[dict, dict]]:
+    """[(context, table {frequency Hz: schedule})] of the library ``name`` (``LIBRARIES``), in its order."""
     out = []
-    for p in sorted(Path(directory).glob("*.json")):
-        data = json.loads(p.read_text())
+    for stem in LIBRARIES[name]:
+        data = json.loads((Path(directory) / f"{stem}.json").read_text())
         out.append(({k: float(data["context"][k]) for k in ESTIMATED_CONTEXT}, _schedule_rows(data)))
     return out
 
@@ -339,15 +364,24 @@ class ContextIdentifyingTable(FeedforwardTable):
     estimator: ContextEstimator = None
     library_contexts: tuple = ()
     library_tables: tuple = ()
+    #: None: scaling a table down is free; a factor: it costs as LIBRARY_DOWN_FACTOR says
+    down_factor: float | None = None
+    #: the stiffness factor for a contact stiffer than the table's (None: LIBRARY_STIFFNESS_FACTOR)
+    stiffer_factor: float | None = None
 
     def choose(self, estimate) -> tuple[int, float]:
         """(index into the library, gain) for an estimated context (A N/m, mu, k N/m)."""
         a, mu, k = (float(x) for x in estimate)
         best, best_d = 0, math.inf
         for j, c in enumerate(self.library_contexts):
+            up = math.log(a / c["excitation_amplitude"])
+            dk = math.log(k / c["contact_stiffness"])
+            fk = self.stiffer_factor if dk > 0.0 and self.stiffer_factor is not None else LIBRARY_STIFFNESS_FACTOR
             d = (((mu - c["friction_coefficient"]) / LIBRARY_MU_SCALE) ** 2
-                 + (math.log(k / c["contact_stiffness"]) / math.log(LIBRARY_STIFFNESS_FACTOR)) ** 2
-                 + (max(0.0, math.log(a / c["excitation_amplitude"])) / math.log(LIBRARY_LEVEL_FACTOR)) ** 2)
+                 + (dk / math.log(fk)) ** 2
+                 + (max(0.0, up) / math.log(LIBRARY_LEVEL_FACTOR)) ** 2)
+            if self.down_factor is not None:
+                d += (max(0.0, -up) / math.log(self.down_factor)) ** 2
             if d < best_d:
                 best, best_d = j, d
         return best, min(1.0, a / self.library_contexts[best]["excitation_amplitude"])
@@ -406,13 +440,15 @@ def feedforward_table(value, harmonics: int, action_for_schedule) -> Feedforward
         if value not in FEEDFORWARD_NAMES:
             raise ValueError(f"feedforward={value!r} must be None, one of {list(FEEDFORWARD_NAMES)} or a dict "
                              "{frequency Hz: {'mean': N, 'cos': [...], 'sin': [...]}}")
-        if value == "identify_lookup":
+        if value in LIBRARIES:
             base = feedforward_table("lookup", harmonics, action_for_schedule)
             nominal = nominal_context(ScenarioParams())
             lib = [({k: nominal[k] for k in ESTIMATED_CONTEXT}, base)]
-            lib += [(c, feedforward_table(t, harmonics, action_for_schedule)) for c, t in load_library()]
+            lib += [(c, feedforward_table(t, harmonics, action_for_schedule)) for c, t in load_library(value)]
             return ContextIdentifyingTable(base.frequencies, base.actions, load_context_estimator(),
-                                           tuple(c for c, _ in lib), tuple(t for _, t in lib))
+                                           tuple(c for c, _ in lib), tuple(t for _, t in lib),
+                                           *((None, None) if value == "identify_lookup"
+                                             else (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR)))
         if value in ("adaptive_lookup", "gain_lookup"):
             base = feedforward_table("lookup", harmonics, action_for_schedule)
             cal = load_level_calibration()

@@ -96,7 +96,7 @@ class SemiActiveDamperCycleEnv(RenderMixin, gym.Env):
     action plays the table (``damper_env.envs.feedforward``). ``residual_scale`` s in (0, 1]
     bounds the residual: each decision plays ``clip(table action + s clip(action, -1, 1), -1, 1)``
     (s = 1, the default, is the plain sum). With ``residual_gain=True`` and a table that scales its
-    loads by a gain g (``"identify_lookup"``, ``"adaptive_lookup"``) the residual is g s action, so
+    loads by a gain g (``"identify_lookup"``, ``"identify_lookup_mu_k"``, ``"adaptive_lookup"``) the residual is g s action, so
     its loads scale with the level as the table's do (default False). The observation's previous
     action is the one played.
 

@@ -158,7 +158,22 @@ def test_conf_file_gives_the_earlier_envelope_default_as_its_models_recorded_it(
     assert training.load_hyperparams("sac", {}, conf_file=conf) == rec["hyperparams"]
     assert training.default_env_for("sac", conf) == training.DEFAULT_ENV_ID
     # and the default YAML is another configuration (the identifying table's residual)
-    assert training.load_hyperparams("sac", {})["env_kwargs"]["feedforward"] == "identify_lookup"
+    assert training.load_hyperparams("sac", {})["env_kwargs"]["feedforward"] == "identify_lookup_mu_k"
+
+
+def test_conf_file_gives_the_session_36_default_as_its_models_recorded_it():
+    # agents/hyperparams/sac_identify.yml is the per-cycle entry of sac.yml before the library gained
+    # its soft-contact tables and the residual its gain: the hyperparameters its models recorded
+    rec = yaml.safe_load((ROOT / "docs/results/models_envelope_identify/sac_seed0/config.yml").read_text())
+    conf = ROOT / "agents/hyperparams/sac_identify.yml"
+    assert training.load_hyperparams("sac", {}, conf_file=conf) == rec["hyperparams"]
+    # today's default differs from it in the table's library and the residual's gain only
+    now = training.load_hyperparams("sac", {})
+    assert {k: v for k, v in now["env_kwargs"].items() if k not in ("feedforward", "residual_gain")} == {
+        k: v for k, v in rec["hyperparams"]["env_kwargs"].items() if k != "feedforward"}
+    assert {k: v for k, v in now.items() if k != "env_kwargs"} == {
+        k: v for k, v in rec["hyperparams"].items() if k != "env_kwargs"}
+    assert now["env_kwargs"]["residual_gain"] is True
 
 
 def test_a_bad_conf_file_is_refused_before_any_run_folder(tmp_path):

@@ -9,6 +9,8 @@ library's own definition (its nearest table and the gain by homogeneity).
 
 from __future__ import annotations
 
+import dataclasses
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -19,8 +21,10 @@ from damper_env.envs import DamperCycleVectorEnv
 from damper_env.envs.feedforward import (
     ESTIMATED_CONTEXT,
     ID_CYCLES,
+    LIBRARIES,
     ContextIdentifyingTable,
     load_context_estimator,
+    load_library,
 )
 
 #: contexts inside the envelope, off the evaluation grid and off the estimator's Sobol draws
@@ -98,10 +102,11 @@ def test_the_agent_action_is_ignored_while_it_probes():
     assert not np.array_equal(o1, o2)
 
 
-def test_the_library_choice_and_its_gain():
+@pytest.mark.parametrize("name", sorted(LIBRARIES))
+def test_the_library_choice_and_its_gain(name):
     """The nearest table in (mu, stiffness), scaled down to the estimated level; a table built below
     the level is not scaled up (the gain is at most 1)."""
-    env = gym.make(CYCLE_ENV_ID, feedforward="identify_lookup").unwrapped
+    env = gym.make(CYCLE_ENV_ID, feedforward=name).unwrapped
     ff = env.batch.feedforward
     assert isinstance(ff, ContextIdentifyingTable)
     ctxs = ff.library_contexts
@@ -113,6 +118,40 @@ def test_the_library_choice_and_its_gain():
     top = max(c["excitation_amplitude"] for c in ctxs)
     j, g = ff.choose((1.2 * top, ctxs[0]["friction_coefficient"], ctxs[0]["contact_stiffness"]))
     assert g == 1.0 and ctxs[j]["excitation_amplitude"] == top
+
+
+def test_the_libraries_hold_the_tables_they_name():
+    """Each library is the nominal table and its named files, each file searched at the context its
+    name says (``agents.schedule_oracle.table_label``), every one a context of LIBRARY_CONTEXTS.
+    The larger library is the smaller one plus tables, in the same order (its first entries are
+    played identically), and a soft contact (k = 0.55e8 N/m) picks one of its soft tables."""
+    from agents.schedule_oracle import LIBRARY_CONTEXTS, table_label
+
+    assert {s for names in LIBRARIES.values() for s in names} == {table_label(c) for c in LIBRARY_CONTEXTS}
+    for name, stems in LIBRARIES.items():
+        lib = load_library(name)
+        assert [table_label(c) for c, _ in lib] == list(stems)
+    small, large = LIBRARIES["identify_lookup"], LIBRARIES["identify_lookup_mu_k"]
+    assert large[: len(small)] == small
+    ff = gym.make(CYCLE_ENV_ID, feedforward="identify_lookup_mu_k").unwrapped.batch.feedforward
+    for mu in (0.28, 0.45, 0.58):
+        j, g = ff.choose((100.0, mu, 0.55e8))
+        assert ff.library_contexts[j]["contact_stiffness"] == 0.5e8
+        assert abs(ff.library_contexts[j]["friction_coefficient"] - mu) < 0.05 and g == pytest.approx(0.5)
+    nominal = gym.make(CYCLE_ENV_ID, feedforward="identify_lookup").unwrapped.batch.feedforward
+    assert all(c["contact_stiffness"] == 1e8 for c in nominal.library_contexts)
+    # a hair above the nominal level: the larger library keeps the nominal table (scaling the
+    # 200 N/m table down costs), the smaller one scales the 200 N/m table down (free there)
+    # at 0.68e8 N/m the stiff table: a soft table on a stiffer contact weighs LIBRARY_STIFFER_FACTOR
+    # (with LIBRARY_STIFFNESS_FACTOR both ways the soft one would be nearer, log 0.68 < log(0.5 / 0.68))
+    j, _ = ff.choose((150.0, 0.3, 0.68e8))
+    assert ff.library_contexts[j]["contact_stiffness"] == 1e8
+    assert dataclasses.replace(ff, stiffer_factor=None).library_contexts[
+        dataclasses.replace(ff, stiffer_factor=None).choose((150.0, 0.3, 0.68e8))[0]]["contact_stiffness"] == 0.5e8
+    a_hair = (1.005 * nominal.library_contexts[0]["excitation_amplitude"], 0.3, 1e8)
+    assert ff.choose(a_hair) == (0, 1.0)
+    j, g = nominal.choose(a_hair)
+    assert nominal.library_contexts[j]["excitation_amplitude"] == 200.0 and g == pytest.approx(a_hair[0] / 200.0)
 
 
 def test_outside_the_band_it_stays_the_nominal_table():
