@@ -95,12 +95,21 @@ LOOKUP_CONTEXTS = "benchmarks/results_lookup_contexts.json"
 GAIN_ORACLE = "benchmarks/results_gain_oracle.json"
 CONTEXT_ORACLE = "benchmarks/results_context_oracle.json"
 IDENTIFY = "benchmarks/results_identify_contexts.json"
+IDENTIFY_MU_K = "benchmarks/results_identify_contexts_mu_k.json"
+LIBRARY_RULE = "benchmarks/results_library_rule.json"
 BOUNDED = "benchmarks/results_bounded_residual.json"
 DEFAULT_RUN = "benchmarks/results_default_run.json"
+#: the default's models at 16 more held-out contexts (Sobol seed 17, drawn after every choice)
+DEFAULT_RUN_17 = "benchmarks/results_default_run_seed17.json"
 RESIDUAL_GAIN = "benchmarks/results_residual_gain.json"
+#: the default of session 36 (identify_lookup, the residual not scaled), its models model by model
+IDENTIFY_RUN = "benchmarks/results_identify_run.json"
 SCREEN = "benchmarks/results_evaluate_screen.json"
 ENVELOPE = "docs/results/envelope/summary.json"
 ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
+ENVELOPE_IDENTIFY_RUN = "docs/results/envelope_identify_run/summary.json"
+#: the column of the session-36 default (identify_lookup, the residual not scaled by the gain)
+IDENTIFY_RUN_LABEL = "SAC, session-36 default (identify_lookup, residual not scaled)"
 ENVELOPE_EARLIER = EARLIER_DEFAULT_SUMMARY
 #: the default run's rows
 DEFAULT_LABEL = "SAC default (bounded residual on the identifying table)"
@@ -493,8 +502,8 @@ def context_oracle() -> str:
                   f"{DEFAULT_LABEL}, IQM", "its gap to the oracle (points)"], rows)
 
 
-def identify_contexts() -> str:
-    d = load(IDENTIFY)
+def identify_contexts(path: str = IDENTIFY) -> str:
+    d = load(path)
     oracle = load(CONTEXT_ORACLE)["contexts"]
     rows = []
     for e in d["contexts"]:
@@ -527,6 +536,52 @@ def identify_contexts() -> str:
                   f"identifying table vs the fixed design ({d['fixed_design_kg']:.3g} kg)",
                   "its band-peak root stress / the passive optimum's (MPa)",
                   "nominal table, blind", "optimal schedule for the context (oracle)", EARLIER_LABEL], rows)
+
+
+def identify_contexts_mu_k() -> str:
+    """The identifying table of today's default (``identify_lookup_mu_k``) alone."""
+    return identify_contexts(IDENTIFY_MU_K)
+
+
+def library_rule() -> str:
+    d = load(LIBRARY_RULE)
+    rows = [[f"{num(float(k), 2) if k != 'None' else 'the same both ways (' + num(2.0, 1) + ')'}"
+             + (" (chosen)" if k != "None" and float(k) == d["chosen_factor"] else ""),
+             pct(v["mean_pct"]), pct(v["worst_pct"])] for k, v in d["by_factor"].items()]
+    return table([f"factor on a soft table at a stiffer contact ({len(d['contexts'])} validation contexts, "
+                  f"Sobol seed {d['seed']}, k < 1e8 N/m)", "table alone: mean vs each context's passive optimum",
+                  "worst context"], rows)
+
+
+def identify_run() -> str:
+    """The session-36 default's models (``benchmarks/bounded_residual.py --models`` of them)."""
+    return bounded_residual(IDENTIFY_RUN, "session-36 default")
+
+
+def held_out(path: str = DEFAULT_RUN) -> str:
+    """A bounded_residual.py output's held-out contexts, one row each, and their summary."""
+    d = load(path)
+    rows = []
+    for e in d["held_out_contexts"]:
+        c, v = e["context"], e["vs_passive_optimum_pct"]
+        rows.append([f"{num(c['excitation_amplitude'], 0)} N/m, μ {num(c['friction_coefficient'], 3)}, "
+                     f"k {num(c['contact_stiffness'] / 1e8, 2)}e8",
+                     bold(f"{pct(v['iqm'])} [{num(v['ci95'][0], 1, True)}, {num(v['ci95'][1], 1, True)}]",
+                          v["iqm"] > -15.0 or not e["every_seed_beats_the_passive_optimum"]),
+                     pct(v["worst"]), "yes" if e["every_seed_beats_the_passive_optimum"] else "no",
+                     pct(e["vs_fixed_design_pct"]["iqm"]), pct(e["table_alone_pct"])])
+    m = d["held_out"]
+    rows.append([f"mean of the {m['n']} IQMs (largest)", f"{pct(m['mean_iqm_pct'])} ({pct(m['largest_iqm_pct'])})",
+                 pct(m["worst_seed_pct"]), f"{m['contexts_every_seed_beats']} of {m['n']}",
+                 pct(m["mean_iqm_vs_fixed_design_pct"]), pct(m["table_alone_mean_pct"]) + " (mean)"])
+    return table([f"held-out context ({d['held_out_from']})",
+                  f"SAC default, {len(d['seeds'])} seeds: IQM [95 % CI] vs its passive optimum (bold: above −15 % or a "
+                  "seed above the optimum)", "worst seed", "every seed below that optimum", "IQM vs the fixed design",
+                  "identifying table alone"], rows)
+
+
+def default_held_out_17() -> str:
+    return held_out(DEFAULT_RUN_17)
 
 
 def default_run() -> str:
@@ -722,8 +777,10 @@ def _row_pct(entry: dict, name: str) -> str:
 def envelope() -> str:
     """The evaluation across contexts: every context of the grid, vs its own passive optimum."""
     new, earlier, old = load(ENVELOPE), load(ENVELOPE_EARLIER), load(ENVELOPE_NOMINAL_RUN)
+    ident = load(ENVELOPE_IDENTIFY_RUN)
     earlier_by = {e["label"]: e for e in earlier["contexts"]}
     old_by = {e["label"]: e for e in old["contexts"]}
+    ident_by = {e["label"]: e for e in ident["contexts"]}
     rows = []
     for e in new["contexts"]:
         o = old_by.get(e["label"], {"groups": {}})
@@ -731,22 +788,25 @@ def envelope() -> str:
                      f"{num(e['passive_optimum_kg'], 3)} kg, {mm(e['passive_optimum_band_peak_m'])} mm",
                      _row_pct(e, "fixed_design"), _row_pct(e, "scheduled_oracle"),
                      _row_pct(e, "synchronous_modulation"), bold(_ctx_group(e, "sac")),
-                     _ctx_group(e, "untrained_sac"), _ctx_group(earlier_by.get(e["label"], {"groups": {}}), "sac"),
+                     _ctx_group(e, "untrained_sac"), _ctx_group(ident_by.get(e["label"], {"groups": {}}), "sac"),
+                     _ctx_group(earlier_by.get(e["label"], {"groups": {}}), "sac"),
                      _ctx_group(o, "sac")])
     fixed = num(new["envelope"]["fixed_design_kg"], 3)
     return table(["context (excitation, μ, contact stiffness)", "split", "passive optimum there",
                   f"fixed design ({fixed} kg)", "scheduled passive oracle", "synchronous law (nominal tuning)",
                   f"{DEFAULT_LABEL}: IQM [95 % CI], worst seed", "its untrained networks (the identifying table)",
-                  "SAC, earlier envelope default (asymmetric critic, no table)", "SAC, nominal-only run"], rows)
+                  IDENTIFY_RUN_LABEL, "SAC, earlier envelope default (asymmetric critic, no table)", "SAC, nominal-only run"], rows)
 
 
 def envelope_means() -> str:
     """Means over the contexts of each split of the per-context IQMs (and the fixed design)."""
     new, earlier, old = load(ENVELOPE), load(ENVELOPE_EARLIER), load(ENVELOPE_NOMINAL_RUN)
+    ident = load(ENVELOPE_IDENTIFY_RUN)
     rows = []
     for split in ("interpolation", "extrapolation"):
         for label, summ, group in ((DEFAULT_LABEL, new, "sac"),
                                    ("its untrained networks (the identifying table)", new, "untrained_sac"),
+                                   (IDENTIFY_RUN_LABEL, ident, "sac"),
                                    ("SAC, earlier envelope default (asymmetric critic, no table)", earlier, "sac"),
                                    ("SAC, nominal-only run", old, "sac")):
             es = [e for e in summ["contexts"] if e["split"] == split and group in e["groups"]]
@@ -843,6 +903,11 @@ TABLES = {
     "lookup-contexts": lookup_contexts,
     "context-oracle": context_oracle,
     "identify-contexts": identify_contexts,
+    "identify-contexts-mu-k": identify_contexts_mu_k,
+    "library-rule": library_rule,
+    "identify-run": identify_run,
+    "default-held-out": held_out,
+    "default-held-out-17": default_held_out_17,
     "bounded-residual": bounded_residual,
     "default-run": default_run,
     "residual-gain": residual_gain,
@@ -855,8 +920,8 @@ TABLES = {
 SOURCES = {
     "cycle": [CYCLE],
     "training-split": [SPLIT],
-    "envelope": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN],
-    "envelope-means": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN],
+    "envelope": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN, ENVELOPE_IDENTIFY_RUN],
+    "envelope-means": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN, ENVELOPE_IDENTIFY_RUN],
     "contexts-throughput": [THROUGHPUT],
     "envelope-pilots": [PILOTS],
     "baselines": [SUMMARY],
@@ -877,6 +942,11 @@ SOURCES = {
     "lookup-contexts": [LOOKUP_CONTEXTS],
     "context-oracle": [ENVELOPE, CONTEXT_ORACLE],
     "identify-contexts": [IDENTIFY, CONTEXT_ORACLE],
+    "identify-contexts-mu-k": [IDENTIFY_MU_K, CONTEXT_ORACLE],
+    "library-rule": [LIBRARY_RULE],
+    "identify-run": [IDENTIFY_RUN, CONTEXT_ORACLE],
+    "default-held-out": [DEFAULT_RUN],
+    "default-held-out-17": [DEFAULT_RUN_17],
     "bounded-residual": [BOUNDED, CONTEXT_ORACLE],
     "default-run": [DEFAULT_RUN, CONTEXT_ORACLE],
     "residual-gain": [RESIDUAL_GAIN, CONTEXT_ORACLE],

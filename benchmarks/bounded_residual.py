@@ -1,19 +1,24 @@
 """Ten seeds of SAC's bounded residual on the identifying table, across the envelope.
 
-    python train.py --algo sac --seeds 0-9 --total-timesteps 60000   # 60k decisions (the committed models)
+    python train.py --algo sac --conf-file agents/hyperparams/sac_identify.yml --seeds 0-9 --total-timesteps 60000
     python benchmarks/bounded_residual.py [--models docs/results/models_identify_rs03] [--workers 2]
-    python train.py --algo sac --seeds 0-9                            # the default run (30k decisions)
+    python train.py --algo sac --conf-file agents/hyperparams/sac_identify.yml --seeds 0-9   # session 36's default
     python benchmarks/bounded_residual.py --models docs/results/models_envelope_identify \\
-        --out benchmarks/results_default_run.json
+        --out benchmarks/results_identify_run.json
+    python train.py --algo sac --seeds 0-9                            # today's default run (30k decisions)
+    python benchmarks/bounded_residual.py --models docs/results/models_envelope_identify_mu_k \\
+        --out benchmarks/results_default_run.json [--held-out-from benchmarks/results_identify_contexts_mu_k_seed17.json]
 
-Both runs are the default configuration of ``agents/hyperparams/sac.yml`` (across the envelope,
+The first two runs are the configuration of ``agents/hyperparams/sac_identify.yml``, the default of session 36 (across the envelope,
 the asymmetric critic; the committed 60k models were trained before it was the default, with the
 same settings given as flags): the action a residual on the identifying table
 (``feedforward="identify_lookup"``), bounded by ``residual_scale=0.03``, learned by
 ``ResidualMlpPolicy`` (started at the zero residual, the critic trained alone for the first 5000
 gradient steps), target entropy -20 and the larger-blade reward. Its untrained networks play
 the table exactly (the zero residual), so the table alone
-(``benchmarks/results_identify_contexts.json``) is the untrained policy's row.
+(``benchmarks/results_identify_contexts.json``) is the untrained policy's row. Today's default
+is the same on ``feedforward="identify_lookup_mu_k"`` (the larger library) with ``residual_gain``;
+its table alone is ``benchmarks/results_identify_contexts_mu_k.json``.
 
 Each final model (``sac_seed*/model.zip``) is played, with its run's env_kwargs, at every context
 of ``CONTEXT_GRID`` on the envelope grid and at the nominal point on ``evaluate.py``'s 48-frequency
@@ -71,6 +76,8 @@ def main(argv=None) -> dict:
     ap.add_argument("--models", default=str(ROOT / "docs" / "results" / "models_identify_rs03"))
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "results_bounded_residual.json"))
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--held-out-from", default=None,
+                    help="an identify_contexts.py output whose held-out contexts to play (default: that of the models' table)")
     args = ap.parse_args(argv)
     from agents.evaluation.context_report import context_entry, earlier_default_iqm
     from agents.evaluation.contexts import CONTEXT_GRID
@@ -84,6 +91,14 @@ def main(argv=None) -> dict:
     summary = json.loads(ENVELOPE.read_text())
     identify_all = json.loads(identify_results(paths).read_text())
     identify, held = identify_all["contexts"], identify_all.get("held_out", [])
+    held_src = str(identify_results(paths).relative_to(ROOT))
+    if args.held_out_from:
+        other = json.loads(Path(args.held_out_from).read_text())
+        if other.get("feedforward", "identify_lookup") != identify_all.get("feedforward", "identify_lookup"):
+            raise SystemExit(f"error: --held-out-from {args.held_out_from} played feedforward="
+                             f"{other.get('feedforward', 'identify_lookup')!r}; the models' table is "
+                             f"{identify_all.get('feedforward', 'identify_lookup')!r}")
+        held, held_src = other.get("held_out", []), args.held_out_from
     nominal_ref = {c["name"]: c for c in json.loads(NOMINAL.read_text())["controllers"]}["passive_optimum"][
         "band_peak_tip_amplitude_m"]
     nominal_ctx = next(x for x, split in CONTEXT_GRID if split == "nominal")
@@ -92,7 +107,7 @@ def main(argv=None) -> dict:
     jobs += [(p, ("held", j), h["context"], False) for p in paths for j, h in enumerate(held)]
     with ProcessPoolExecutor(args.workers) as ex:
         peaks = {(p, c): v for p, c, v in ex.map(_peak, jobs)}
-    out = {"models": args.models, "seeds": seeds, "contexts": []}
+    out = {"models": args.models, "seeds": seeds, "held_out_from": held_src, "contexts": []}
     # the training objective: the mean return of the run's 8 evaluation episodes, first while the
     # actor is held at the zero residual (the table itself) and at the end
     ev = [np.load(Path(p).parent / "evaluations.npz")["results"].mean(axis=1) for p in paths]

@@ -155,6 +155,8 @@ def main(argv=None) -> dict:
                                                 "identify_lookup, results_identify_contexts_mu_k.json for identify_lookup_mu_k")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--held-out", type=int, default=16, help="contexts drawn inside the envelope (default: %(default)s)")
+    ap.add_argument("--held-out-seed", type=int, default=HELD_OUT_SEED,
+                    help="their Sobol seed (default: %(default)s; 17: a second set no choice was made on)")
     args = ap.parse_args(argv)
     if args.held_out < 0:
         ap.error(f"--held-out={args.held_out} must be >= 0")
@@ -170,12 +172,15 @@ def main(argv=None) -> dict:
     fixed_kg = float(summary["envelope"]["fixed_design_kg"])
     lookup = json.loads(LOOKUP_CONTEXTS.read_text())["contexts"]
     entries = [context_entry(committed, c) for c, _ in CONTEXT_GRID]
-    held = sample_contexts(args.held_out, HELD_OUT_SEED) if args.held_out else []
+    if args.held_out_seed in (11, 12, 13):
+        ap.error(f"--held-out-seed={args.held_out_seed} draws the estimator's (11, 12) or the library rule's (13) "
+                 "contexts; take another seed")
+    held = sample_contexts(args.held_out, args.held_out_seed) if args.held_out else []
     with ProcessPoolExecutor(args.workers) as ex:
         found = list(ex.map(_context, [(c, e["passive_optimum_kg"], ff) for (c, _), e in zip(CONTEXT_GRID, entries)]))
         held_rows = list(ex.map(_held_out, [(c, fixed_kg, ff) for c in held]))
     out = {"feedforward": ff, "shift_hz": SHIFT_HZ, "fixed_design_kg": fixed_kg, "contexts": [], "held_out": held_rows,
-           "held_out_seed": HELD_OUT_SEED}
+           "held_out_seed": args.held_out_seed}
     for (ctx, split), e, r in zip(CONTEXT_GRID, entries, found):
         ref = e["passive_optimum_band_peak_m"]
         sref = r["shifted_passive"]["band_peak_m"]
