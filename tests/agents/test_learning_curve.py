@@ -61,12 +61,13 @@ def test_run_records_passive_return_and_plots_the_learning_curve(tmp_path):
 
 def test_passive_return_of_a_feedforward_run_is_the_passive_damper_s(tmp_path):
     """With feedforward="lookup" the action is a residual on the table, so the run's reference is
-    played without the table: the passive damper's return by hand, on the same episodes."""
+    played without the table: the passive damper's return by hand, on the same episodes. (The
+    YAML's residual_gain needs a level-scaling table: off here, with the plain table.)"""
     from agents.training.run import TrainingRun
 
     kw = {"resonance_fraction": 0.5, "warmup": 0.2}
     run = TrainingRun(algo="sac", seed=7, env_id=CYCLE, total_timesteps=64, log_dir=str(tmp_path),
-                      env_kwargs={**kw, "feedforward": "lookup"}, eval_episodes=2,
+                      env_kwargs={**kw, "feedforward": "lookup", "residual_gain": False}, eval_episodes=2,
                       hyperparams={"learning_starts": 32, "batch_size": 16}, progress=False).setup()
     # the YAML's env_kwargs, merged, without the table and the residual's bounds on it
     plain = {k: v for k, v in run.env_kwargs.items() if k not in ("feedforward", "residual_scale", "residual_gain")}
