@@ -544,10 +544,14 @@ def identify_contexts_mu_k() -> str:
 
 
 def library_rule() -> str:
+    from damper_env.envs.feedforward import LIBRARY_STIFFNESS_FACTOR
+
     d = load(LIBRARY_RULE)
-    rows = [[f"{num(float(k), 2) if k != 'None' else 'the same both ways (' + num(2.0, 1) + ')'}"
-             + (" (chosen)" if k != "None" and float(k) == d["chosen_factor"] else ""),
-             pct(v["mean_pct"]), pct(v["worst_pct"])] for k, v in d["by_factor"].items()]
+    rows = []
+    for k, v in d["by_factor"].items():
+        label = (f"the same both ways ({num(LIBRARY_STIFFNESS_FACTOR, 1)})" if k == "None"
+                 else num(float(k), 2) + (" (chosen)" if float(k) == d["chosen_factor"] else ""))
+        rows.append([label, pct(v["mean_pct"]), pct(v["worst_pct"])])
     return table([f"factor on a soft table at a stiffer contact ({len(d['contexts'])} validation contexts, "
                   f"Sobol seed {d['seed']}, k < 1e8 N/m)", "table alone: mean vs each context's passive optimum",
                   "worst context"], rows)

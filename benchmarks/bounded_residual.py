@@ -44,18 +44,19 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 ENVELOPE = ROOT / "docs" / "results" / "envelope" / "summary.json"
 NOMINAL = ROOT / "docs" / "results" / "summary.json"
-IDENTIFY = ROOT / "benchmarks" / "results_identify_contexts.json"
 
 
 def identify_results(models: list[str]) -> Path:
-    """The table-alone results (``benchmarks/identify_contexts.py``) of the models' identifying table:
-    ``results_identify_contexts.json`` for ``identify_lookup``, ``..._mu_k.json`` for ``identify_lookup_mu_k``."""
+    """The table-alone results (``benchmarks/identify_contexts.py``) of the models' identifying table."""
     import yaml
+    from identify_contexts import results_path
+
+    from damper_env.envs.feedforward import LIBRARIES
 
     ffs = {yaml.safe_load((Path(p).parent / "config.yml").read_text())["env_kwargs"].get("feedforward") for p in models}
-    if len(ffs) != 1 or not str(next(iter(ffs))).startswith("identify_lookup"):
+    if len(ffs) != 1 or next(iter(ffs)) not in LIBRARIES:
         raise SystemExit(f"error: the models' feedforward must be one identifying table; got {sorted(map(str, ffs))}")
-    return IDENTIFY.with_name(f"results_identify_contexts{next(iter(ffs)).removeprefix('identify_lookup')}.json")
+    return results_path(next(iter(ffs)))
 
 
 def _peak(args) -> tuple[str, object, float]:
@@ -89,9 +90,10 @@ def main(argv=None) -> dict:
         raise SystemExit(f"error: no sac_seed*/model.zip under --models {args.models}")
     seeds = [int(Path(p).parent.name.removeprefix("sac_seed")) for p in paths]
     summary = json.loads(ENVELOPE.read_text())
-    identify_all = json.loads(identify_results(paths).read_text())
+    identify_path = identify_results(paths)
+    identify_all = json.loads(identify_path.read_text())
     identify, held = identify_all["contexts"], identify_all.get("held_out", [])
-    held_src = str(identify_results(paths).relative_to(ROOT))
+    held_src = str(identify_path.relative_to(ROOT))
     if args.held_out_from:
         other = json.loads(Path(args.held_out_from).read_text())
         if other.get("feedforward", "identify_lookup") != identify_all.get("feedforward", "identify_lookup"):

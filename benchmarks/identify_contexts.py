@@ -160,6 +160,9 @@ def main(argv=None) -> dict:
     args = ap.parse_args(argv)
     if args.held_out < 0:
         ap.error(f"--held-out={args.held_out} must be >= 0")
+    if args.held_out_seed in (11, 12, 13):
+        ap.error(f"--held-out-seed={args.held_out_seed} draws the estimator's (11, 12) or the library rule's (13) "
+                 "contexts; take another seed")
     ff = args.feedforward
     out_path = Path(args.out) if args.out else results_path(ff)
     from agents.context_estimator import sample_contexts
@@ -172,9 +175,6 @@ def main(argv=None) -> dict:
     fixed_kg = float(summary["envelope"]["fixed_design_kg"])
     lookup = json.loads(LOOKUP_CONTEXTS.read_text())["contexts"]
     entries = [context_entry(committed, c) for c, _ in CONTEXT_GRID]
-    if args.held_out_seed in (11, 12, 13):
-        ap.error(f"--held-out-seed={args.held_out_seed} draws the estimator's (11, 12) or the library rule's (13) "
-                 "contexts; take another seed")
     held = sample_contexts(args.held_out, args.held_out_seed) if args.held_out else []
     with ProcessPoolExecutor(args.workers) as ex:
         found = list(ex.map(_context, [(c, e["passive_optimum_kg"], ff) for (c, _), e in zip(CONTEXT_GRID, entries)]))

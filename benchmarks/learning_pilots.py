@@ -83,7 +83,6 @@ sys.path.insert(0, str(ROOT))
 ENVELOPE = ROOT / "docs" / "results" / "envelope" / "summary.json"
 NOMINAL = ROOT / "docs" / "results" / "summary.json"
 LOOKUP_CONTEXTS = ROOT / "benchmarks" / "results_lookup_contexts.json"
-IDENTIFY = ROOT / "benchmarks" / "results_identify_contexts.json"
 
 
 def _config(path) -> dict:
@@ -104,16 +103,21 @@ def _table_column(cfg: dict) -> str:
 
 def _table_feedforward(cfg: dict) -> str:
     """The ``feedforward`` whose zero action is the run's table alone."""
+    from damper_env.envs.feedforward import LIBRARIES
+
     ff = cfg["env_kwargs"].get("feedforward")
-    return ff if ff in ("adaptive_lookup", "identify_lookup", "identify_lookup_mu_k") else "lookup"
+    return ff if ff == "adaptive_lookup" or ff in LIBRARIES else "lookup"
 
 
-def _table_alone_pct(cfg: dict, lookup: list, identify: list, ctx: dict) -> float:
-    """The run's table alone at ``ctx``, against that context's passive optimum."""
+def _table_alone_pct(cfg: dict, lookup: list, identify: dict, ctx: dict) -> float:
+    """The run's table alone at ``ctx``, against that context's passive optimum (``identify``: each
+    identifying table's contexts in ``benchmarks/identify_contexts.py``'s results)."""
     from agents.evaluation.context_report import context_entry
+    from damper_env.envs.feedforward import LIBRARIES
 
-    if _table_feedforward(cfg).startswith("identify_lookup"):
-        return context_entry(identify, ctx)["vs_passive_optimum_pct"]
+    ff = _table_feedforward(cfg)
+    if ff in LIBRARIES:
+        return context_entry(identify[ff], ctx)["vs_passive_optimum_pct"]
     return context_entry(lookup, ctx)[_table_column(cfg)]["vs_passive_optimum_pct"]
 
 
@@ -183,7 +187,11 @@ def main(argv=None) -> dict:
         raise SystemExit(f"error: no */model.zip under --runs {args.runs}")
     envelope = json.loads(ENVELOPE.read_text())["contexts"]
     lookup = json.loads(LOOKUP_CONTEXTS.read_text())["contexts"]
-    identify = json.loads(IDENTIFY.read_text())["contexts"] if IDENTIFY.exists() else []
+    from identify_contexts import results_path
+
+    from damper_env.envs.feedforward import LIBRARIES
+
+    identify = {ff: json.loads(results_path(ff).read_text())["contexts"] for ff in LIBRARIES if results_path(ff).exists()}
     nominal_rows = {c["name"]: c for c in json.loads(NOMINAL.read_text())["controllers"]}
     nominal_ref = nominal_rows["passive_optimum"]["band_peak_tip_amplitude_m"]
     ctx_runs = [p for p in paths if _config(p)["env_kwargs"].get("contexts")]

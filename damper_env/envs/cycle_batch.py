@@ -35,6 +35,7 @@ from .feedforward import (
     ID_CYCLES,
     LEVEL_AVERAGE,
     LEVEL_EVERY,
+    LIBRARIES,
     ContextIdentifyingTable,
     LevelAdaptiveTable,
     feedforward_table,
@@ -174,8 +175,9 @@ class CycleBatch:
         #: the residual times the table's gain too (its loads then scale with the level, as the table's)
         self.residual_gain = check_bool("residual_gain", residual_gain)
         if self.residual_gain and not (self.identifying or (self.adaptive and not self.learned_gain)):
+            names = ", ".join(repr(x) for x in (*LIBRARIES, "adaptive_lookup"))
             raise ValueError(f"residual_gain=True scales the residual by the gain of a table that scales its loads "
-                             f"('identify_lookup', 'identify_lookup_mu_k' or 'adaptive_lookup'); got feedforward={feedforward!r:.60}")
+                             f"({names}); got feedforward={feedforward!r:.60}")
         self.ff_gain = np.ones(n)
         self.ff_level = np.ones(n)  # the last level estimate
         self.ff_amplitude = np.zeros((n, LEVEL_AVERAGE))

@@ -276,6 +276,9 @@ LIBRARY_DOWN_FACTOR = 4.0
 #: a stiff one on a softer contact. Chosen on validation contexts (``benchmarks/library_rule.py``:
 #: 14 soft contacts of Sobol seed 13, none of the grid's, the held-out ones' or the estimator's)
 LIBRARY_STIFFER_FACTOR = 1.5
+#: each library's choice rule: (down_factor, stiffer_factor) of ``ContextIdentifyingTable``
+LIBRARY_RULES = {"identify_lookup": (None, None),
+                 "identify_lookup_mu_k": (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -446,9 +449,7 @@ def feedforward_table(value, harmonics: int, action_for_schedule) -> Feedforward
             lib = [({k: nominal[k] for k in ESTIMATED_CONTEXT}, base)]
             lib += [(c, feedforward_table(t, harmonics, action_for_schedule)) for c, t in load_library(value)]
             return ContextIdentifyingTable(base.frequencies, base.actions, load_context_estimator(),
-                                           tuple(c for c, _ in lib), tuple(t for _, t in lib),
-                                           *((None, None) if value == "identify_lookup"
-                                             else (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR)))
+                                           tuple(c for c, _ in lib), tuple(t for _, t in lib), *LIBRARY_RULES[value])
         if value in ("adaptive_lookup", "gain_lookup"):
             base = feedforward_table("lookup", harmonics, action_for_schedule)
             cal = load_level_calibration()
