@@ -187,13 +187,15 @@ def table_path_for(env_kwargs) -> Path | None:
 
 #: the contexts of the identifying tables' libraries (``damper_env.envs.feedforward.LIBRARIES``;
 #: the nominal lookup table is their first entry): mu across the envelope at its top excitation level
-#: and k = 1e8 N/m (``identify_lookup``), and at k = 0.5e8 N/m too (``identify_lookup_mu_k``),
+#: and k = 1e8 N/m (``identify_lookup``), and at k = 0.5e8 N/m too (``identify_lookup_mu_k``), and
+#: mu 0.38 at 0.5e8 N/m and mu 0.3-0.6 at 2e8 N/m (``identify_lookup_dense``),
 #: from which every lower level is reached exactly by scaling down (homogeneity), none of them a
 #: context of the envelope evaluation's grid. Each is searched at the 20 frequencies of that grid's
 #: ``context_frequency_grid`` (so the library's own entries sit on it; ``benchmarks/identify_contexts.py``
 #: also plays a grid shifted off them).
 LIBRARY_CONTEXTS = tuple({"excitation_amplitude": 200.0, "friction_coefficient": mu, "contact_stiffness": k}
-                         for k, mus in ((1.0e8, (0.3, 0.4, 0.5, 0.6)), (0.5e8, (0.3, 0.45, 0.6))) for mu in mus)
+                         for k, mus in ((1.0e8, (0.3, 0.4, 0.5, 0.6)), (0.5e8, (0.3, 0.45, 0.6)), (0.5e8, (0.38,)),
+                                        (2.0e8, (0.3, 0.45, 0.6))) for mu in mus)
 
 
 def table_label(ctx: dict) -> str:

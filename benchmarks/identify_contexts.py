@@ -152,16 +152,16 @@ def main(argv=None) -> dict:
     ap.add_argument("--feedforward", default="identify_lookup", choices=sorted(LIBRARIES),
                     help="the identifying table (its library; default: %(default)s)")
     ap.add_argument("--out", default=None, help="default: benchmarks/results_identify_contexts.json for "
-                                                "identify_lookup, results_identify_contexts_mu_k.json for identify_lookup_mu_k")
+                                                "identify_lookup, results_identify_contexts_<tail>.json for identify_lookup_<tail>")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--held-out", type=int, default=16, help="contexts drawn inside the envelope (default: %(default)s)")
     ap.add_argument("--held-out-seed", type=int, default=HELD_OUT_SEED,
-                    help="their Sobol seed (default: %(default)s; 17: a second set no choice was made on)")
+                    help="their Sobol seed (default: %(default)s; 17: a second set, 19: a third)")
     args = ap.parse_args(argv)
     if args.held_out < 0:
         ap.error(f"--held-out={args.held_out} must be >= 0")
-    if args.held_out_seed in (11, 12, 13):
-        ap.error(f"--held-out-seed={args.held_out_seed} draws the estimator's (11, 12) or the library rule's (13) "
+    if args.held_out_seed in (11, 12, 13, 15):
+        ap.error(f"--held-out-seed={args.held_out_seed} draws the estimator's (11, 12) or the library rules' (13, 15) "
                  "contexts; take another seed")
     ff = args.feedforward
     out_path = Path(args.out) if args.out else results_path(ff)

@@ -22,7 +22,8 @@ number ``gain_for_action`` maps to g, and each decision plays the table times g.
 the observations of those cycles with ``ContextEstimator``, and then plays the table of its
 library nearest to the estimate, scaled to the estimated level. Its library holds the nominal table
 and tables across mu at k = 1e8 N/m; ``feedforward="identify_lookup_mu_k"`` is the same controller
-with tables at a lower contact stiffness too (``LIBRARIES``).
+with tables at a lower contact stiffness too, and ``feedforward="identify_lookup_dense"`` with
+tables at the envelope's stiffest contact and between the soft ones in mu too (``LIBRARIES``).
 """
 
 from __future__ import annotations
@@ -60,17 +61,23 @@ CONTEXT_ESTIMATOR_PATH = Path(__file__).with_name("data") / "context_estimator.j
 LIBRARY_DIR = Path(__file__).with_name("data") / "library"
 #: the named tables that ``feedforward`` accepts (``adaptive_lookup``: the same table, level-adaptive)
 FEEDFORWARD_NAMES = {"lookup": LOOKUP_TABLE_PATH, "adaptive_lookup": LOOKUP_TABLE_PATH, "gain_lookup": LOOKUP_TABLE_PATH,
-                     "identify_lookup": LOOKUP_TABLE_PATH, "identify_lookup_mu_k": LOOKUP_TABLE_PATH}
+                     "identify_lookup": LOOKUP_TABLE_PATH, "identify_lookup_mu_k": LOOKUP_TABLE_PATH,
+                     "identify_lookup_dense": LOOKUP_TABLE_PATH}
 #: the identifying tables' libraries besides the nominal table: the file names (in LIBRARY_DIR,
 #: without ``.json``) of each name's tables. A name's library never changes once models are trained
 #: on it; a larger library is a new name. ``identify_lookup``: mu 0.3-0.6 at k = 1e8 N/m.
 #: ``identify_lookup_mu_k`` adds mu 0.3, 0.45 and 0.6 at k = 0.5e8 N/m, the envelope's softest
 #: contact (its edge; no context of the evaluation grid has it), where the tables at 1e8 N/m fell
 #: furthest short of the context's optimum, and it chooses with LIBRARY_DOWN_FACTOR and
-#: LIBRARY_STIFFER_FACTOR
+#: LIBRARY_STIFFER_FACTOR. ``identify_lookup_dense`` adds mu 0.38 at 0.5e8 N/m (between the soft
+#: tables, where a soft contact of mu 0.36 fell back on the nominal table) and mu 0.3, 0.45 and
+#: 0.6 at 2e8 N/m, the envelope's stiffest contact (none before: contacts at 1.5-2e8 N/m played
+#: the 1e8 N/m tables)
 _MU_K1 = ("a200_mu030_k1.0e8", "a200_mu040_k1.0e8", "a200_mu050_k1.0e8", "a200_mu060_k1.0e8")
-LIBRARIES = {"identify_lookup": _MU_K1,
-             "identify_lookup_mu_k": _MU_K1 + ("a200_mu030_k5.0e7", "a200_mu045_k5.0e7", "a200_mu060_k5.0e7")}
+_MU_K = _MU_K1 + ("a200_mu030_k5.0e7", "a200_mu045_k5.0e7", "a200_mu060_k5.0e7")
+LIBRARIES = {"identify_lookup": _MU_K1, "identify_lookup_mu_k": _MU_K,
+             "identify_lookup_dense": _MU_K + ("a200_mu038_k5.0e7", "a200_mu030_k2.0e8", "a200_mu045_k2.0e8",
+                                               "a200_mu060_k2.0e8")}
 #: ``feedforward="gain_lookup"``: the agent's action is one number a in [-1, 1], the table's gain
 #: g = GAIN_ACTION_MIN ** ((1 - a) / 2), log-uniform over [GAIN_ACTION_MIN, 1]
 GAIN_ACTION_MIN = 0.1
@@ -276,9 +283,17 @@ LIBRARY_DOWN_FACTOR = 4.0
 #: a stiff one on a softer contact. Chosen on validation contexts (``benchmarks/library_rule.py``:
 #: 14 soft contacts of Sobol seed 13, none of the grid's, the held-out ones' or the estimator's)
 LIBRARY_STIFFER_FACTOR = 1.5
-#: each library's choice rule: (down_factor, stiffer_factor) of ``ContextIdentifyingTable``
-LIBRARY_RULES = {"identify_lookup": (None, None),
-                 "identify_lookup_mu_k": (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR)}
+#: ``identify_lookup_dense`` weighs a difference of mu by this scale instead of LIBRARY_MU_SCALE. Its
+#: library is denser in mu at each stiffness, so a contact lies between tables of other mu and
+#: stiffness more often; with LIBRARY_MU_SCALE the estimate then fell on a tie between the mu 0.4
+#: table and the nominal one (mu 0.3) at a contact of mu 0.37, and the choice flipped between them
+#: from one frequency to the next. Chosen on 32 validation contexts (``benchmarks/library_choice.py``,
+#: Sobol seed 15), with LIBRARY_DOWN_FACTOR and LIBRARY_STIFFER_FACTOR kept
+LIBRARY_DENSE_MU_SCALE = 0.07
+#: each library's choice rule: (down_factor, stiffer_factor, mu_scale) of ``ContextIdentifyingTable``
+LIBRARY_RULES = {"identify_lookup": (None, None, None),
+                 "identify_lookup_mu_k": (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR, None),
+                 "identify_lookup_dense": (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR, LIBRARY_DENSE_MU_SCALE)}
 
 
 @dataclass(frozen=True, eq=False)
@@ -371,16 +386,19 @@ class ContextIdentifyingTable(FeedforwardTable):
     down_factor: float | None = None
     #: the stiffness factor for a contact stiffer than the table's (None: LIBRARY_STIFFNESS_FACTOR)
     stiffer_factor: float | None = None
+    #: the scale of a difference of mu (None: LIBRARY_MU_SCALE)
+    mu_scale: float | None = None
 
     def choose(self, estimate) -> tuple[int, float]:
         """(index into the library, gain) for an estimated context (A N/m, mu, k N/m)."""
         a, mu, k = (float(x) for x in estimate)
         best, best_d = 0, math.inf
+        mu_scale = LIBRARY_MU_SCALE if self.mu_scale is None else self.mu_scale
         for j, c in enumerate(self.library_contexts):
             up = math.log(a / c["excitation_amplitude"])
             dk = math.log(k / c["contact_stiffness"])
             fk = self.stiffer_factor if dk > 0.0 and self.stiffer_factor is not None else LIBRARY_STIFFNESS_FACTOR
-            d = (((mu - c["friction_coefficient"]) / LIBRARY_MU_SCALE) ** 2
+            d = (((mu - c["friction_coefficient"]) / mu_scale) ** 2
                  + (dk / math.log(fk)) ** 2
                  + (max(0.0, up) / math.log(LIBRARY_LEVEL_FACTOR)) ** 2)
             if self.down_factor is not None:

@@ -123,16 +123,22 @@ def test_the_library_choice_and_its_gain(name):
 def test_the_libraries_hold_the_tables_they_name():
     """Each library is the nominal table and its named files, each file searched at the context its
     name says (``agents.schedule_oracle.table_label``), every one a context of LIBRARY_CONTEXTS.
-    The larger library is the smaller one plus tables, in the same order (its first entries are
-    played identically), and a soft contact (k = 0.55e8 N/m) picks one of its soft tables."""
+    Each larger library is the smaller one plus tables, in the same order (its first entries are
+    played identically); a soft contact (k = 0.55e8 N/m) picks one of the soft tables, and a stiff
+    one (1.9e8 N/m) one of the denser library's stiff tables."""
     from agents.schedule_oracle import LIBRARY_CONTEXTS, table_label
 
     assert {s for names in LIBRARIES.values() for s in names} == {table_label(c) for c in LIBRARY_CONTEXTS}
     for name, stems in LIBRARIES.items():
         lib = load_library(name)
         assert [table_label(c) for c, _ in lib] == list(stems)
-    small, large = LIBRARIES["identify_lookup"], LIBRARIES["identify_lookup_mu_k"]
-    assert large[: len(small)] == small
+    for small, large in (("identify_lookup", "identify_lookup_mu_k"), ("identify_lookup_mu_k", "identify_lookup_dense")):
+        assert LIBRARIES[large][: len(LIBRARIES[small])] == LIBRARIES[small]
+    dense = gym.make(CYCLE_ENV_ID, feedforward="identify_lookup_dense").unwrapped.batch.feedforward
+    for mu in (0.28, 0.45, 0.58):  # a stiff contact picks a stiff table of the denser library
+        j, g = dense.choose((100.0, mu, 1.9e8))
+        assert dense.library_contexts[j]["contact_stiffness"] == 2e8
+        assert abs(dense.library_contexts[j]["friction_coefficient"] - mu) < 0.05 and g == pytest.approx(0.5)
     ff = gym.make(CYCLE_ENV_ID, feedforward="identify_lookup_mu_k").unwrapped.batch.feedforward
     for mu in (0.28, 0.45, 0.58):
         j, g = ff.choose((100.0, mu, 0.55e8))
@@ -152,6 +158,33 @@ def test_the_libraries_hold_the_tables_they_name():
     assert ff.choose(a_hair) == (0, 1.0)
     j, g = nominal.choose(a_hair)
     assert nominal.library_contexts[j]["excitation_amplitude"] == 200.0 and g == pytest.approx(a_hair[0] / 200.0)
+
+
+@pytest.mark.parametrize("name", ["identify_lookup_dense"])
+def test_a_table_played_alone_is_the_library_where_it_is_chosen(name):
+    """``benchmarks/library_choice.py`` scores choice rules offline, from each table played alone (a
+    one-table library). That rests on two facts, checked here at a context off every grid: the
+    estimate is made under the nominal table, so it is the same whichever table follows; and at a
+    frequency where the library picks table j, its tip is that of table j alone, bit for bit."""
+    from agents.evaluation import EvalSettings
+    from agents.evaluation.rollouts import evaluate_cycle_policy
+    from agents.policies import ConstantPolicy
+
+    ctx, f = HELD_OUT[1], np.array(FREQS)
+    ff = gym.make(CYCLE_ENV_ID, feedforward=name).unwrapped.batch.feedforward
+    zero, band = ConstantPolicy(np.zeros(5)), np.ones(f.size, bool)
+    full = evaluate_cycle_policy(zero, f, band, EvalSettings(), {"contexts": ctx, "feedforward": ff}).tip_amplitude
+    venv = DamperCycleVectorEnv(num_envs=f.size, max_episode_steps=None, feedforward=ff, contexts=ctx)
+    venv.reset_many([EvalSettings().seed] * f.size, [{"excitation_frequency": float(x)} for x in f])
+    for _ in range(ID_CYCLES):
+        *_, info = venv.step(np.zeros((f.size, 5)))
+    picked = info["feedforward_table"]
+    assert [ff.choose(e)[0] for e in info["context_estimate"]] == list(picked)
+    for j in sorted(set(picked.tolist())):
+        one = dataclasses.replace(ff, library_contexts=(ff.library_contexts[j],),
+                                  library_tables=(ff.library_tables[j],))
+        alone = evaluate_cycle_policy(zero, f, band, EvalSettings(), {"contexts": ctx, "feedforward": one}).tip_amplitude
+        np.testing.assert_array_equal(np.asarray(alone)[picked == j], np.asarray(full)[picked == j])
 
 
 def test_outside_the_band_it_stays_the_nominal_table():
