@@ -2,6 +2,7 @@
 
     python benchmarks/library_choice.py [--library identify_lookup_dense] [--seed 15] [--n 32]
         [--out benchmarks/results_library_choice.json] [--workers 2]
+    python benchmarks/library_choice.py --rescore benchmarks/results_library_choice.json   # the rules only
 
 An identifying table (``damper_env.envs.feedforward.ContextIdentifyingTable``) plays, after the
 first ``ID_CYCLES`` decisions, the library's table nearest to the estimated context (``choose``),
@@ -110,6 +111,8 @@ def main(argv=None) -> dict:
     ap.add_argument("--compare", default="identify_lookup_mu_k", choices=list(LIBRARIES),
                     help="a smaller library whose tables are the first of --library's, scored with its own rule")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--rescore", default=None, metavar="FILE",
+                    help="score the rules again on this output's played tables, without playing them (writes FILE)")
     args = ap.parse_args(argv)
     small, large = LIBRARIES[args.compare], LIBRARIES[args.library]
     if large[: len(small)] != small:
@@ -121,9 +124,16 @@ def main(argv=None) -> dict:
     from agents.context_estimator import sample_contexts
 
     t0 = time.time()
-    ctxs = sample_contexts(args.n, args.seed)
-    with ProcessPoolExecutor(args.workers) as ex:
-        rows = list(ex.map(_run, [(c, args.library) for c in ctxs]))
+    if args.rescore:
+        old = json.loads(Path(args.rescore).read_text())
+        args.library, args.seed, args.out, rows = old["library"], old["seed"], args.rescore, old["contexts"]
+        if len(rows[0]["tables"]) != 1 + len(LIBRARIES[args.library]):
+            ap.error(f"--rescore {args.rescore}: {len(rows[0]['tables'])} tables played, {args.library} has "
+                     f"{1 + len(LIBRARIES[args.library])}")
+    else:
+        ctxs = sample_contexts(args.n, args.seed)
+        with ProcessPoolExecutor(args.workers) as ex:
+            rows = list(ex.map(_run, [(c, args.library) for c in ctxs]))
     ff = _library(args.library)
     out = {"library": args.library, "seed": args.seed, "contexts": rows, "by_rule": [], "best_table": {}}
     for rule in RULES:
@@ -145,7 +155,7 @@ def main(argv=None) -> dict:
     best = [min(_pct(t["band_peak_m"], r) for t in r["tables"]) for r in rows]
     out["best_table"] = {"per_context_pct": best, "mean_pct": float(np.mean(best)), "worst_pct": float(np.max(best))}
     print(f"best single table per context: mean {np.mean(best):+.1f} %, worst {np.max(best):+.1f} %")
-    out["wall_time_s"] = round(time.time() - t0, 1)
+    out["wall_time_s"] = old["wall_time_s"] if args.rescore else round(time.time() - t0, 1)
     path = Path(args.out) if args.out else ROOT / "benchmarks" / "results_library_choice.json"
     path.write_text(json.dumps(out, indent=1))
     print(f"wrote {path} in {out['wall_time_s']} s")
