@@ -5,9 +5,12 @@
     python train.py --algo sac --conf-file agents/hyperparams/sac_identify.yml --seeds 0-9   # session 36's default
     python benchmarks/bounded_residual.py --models docs/results/models_envelope_identify \\
         --out benchmarks/results_identify_run.json
-    python train.py --algo sac --seeds 0-9                            # today's default run (30k decisions)
+    python train.py --algo sac --conf-file agents/hyperparams/sac_identify_mu_k.yml --seeds 0-9   # session 37's
     python benchmarks/bounded_residual.py --models docs/results/models_envelope_identify_mu_k \\
-        --out benchmarks/results_default_run.json [--held-out-from benchmarks/results_identify_contexts_mu_k_seed17.json]
+        --out benchmarks/results_identify_mu_k_run.json [--held-out-from benchmarks/results_identify_contexts_mu_k_seed17.json]
+    python train.py --algo sac --seeds 0-9                            # today's default run (30k decisions)
+    python benchmarks/bounded_residual.py --models docs/results/models_envelope_identify_dense \\
+        --out benchmarks/results_default_run.json [--held-out-from benchmarks/results_identify_contexts_dense_seed17.json]
 
 The first two runs are the configuration of ``agents/hyperparams/sac_identify.yml``, the default of session 36 (across the envelope,
 the asymmetric critic; the committed 60k models were trained before it was the default, with the
@@ -16,9 +19,11 @@ same settings given as flags): the action a residual on the identifying table
 ``ResidualMlpPolicy`` (started at the zero residual, the critic trained alone for the first 5000
 gradient steps), target entropy -20 and the larger-blade reward. Its untrained networks play
 the table exactly (the zero residual), so the table alone
-(``benchmarks/results_identify_contexts.json``) is the untrained policy's row. Today's default
-is the same on ``feedforward="identify_lookup_mu_k"`` (the larger library) with ``residual_gain``;
-its table alone is ``benchmarks/results_identify_contexts_mu_k.json``.
+(``benchmarks/results_identify_contexts.json``) is the untrained policy's row. The default
+of session 37 is the same on ``feedforward="identify_lookup_mu_k"`` (the larger library) with
+``residual_gain``, its table alone ``benchmarks/results_identify_contexts_mu_k.json``; today's
+default is that on ``feedforward="identify_lookup_dense"``, its table alone
+``benchmarks/results_identify_contexts_dense.json``.
 
 Each final model (``sac_seed*/model.zip``) is played, with its run's env_kwargs, at every context
 of ``CONTEXT_GRID`` on the envelope grid and at the nominal point on ``evaluate.py``'s 48-frequency
