@@ -96,11 +96,19 @@ GAIN_ORACLE = "benchmarks/results_gain_oracle.json"
 CONTEXT_ORACLE = "benchmarks/results_context_oracle.json"
 IDENTIFY = "benchmarks/results_identify_contexts.json"
 IDENTIFY_MU_K = "benchmarks/results_identify_contexts_mu_k.json"
+IDENTIFY_DENSE = "benchmarks/results_identify_contexts_dense.json"
+#: the choice rule of the denser library on validation contexts (benchmarks/library_choice.py)
+LIBRARY_CHOICE = "benchmarks/results_library_choice.json"
 LIBRARY_RULE = "benchmarks/results_library_rule.json"
 BOUNDED = "benchmarks/results_bounded_residual.json"
 DEFAULT_RUN = "benchmarks/results_default_run.json"
 #: the default's models at 16 more held-out contexts (Sobol seed 17, drawn after every choice)
 DEFAULT_RUN_17 = "benchmarks/results_default_run_seed17.json"
+#: and at 16 contexts drawn after this session's choices (Sobol seed 19)
+DEFAULT_RUN_19 = "benchmarks/results_default_run_seed19.json"
+#: the default of session 37 (identify_lookup_mu_k), its models model by model, and at seed 17's contexts
+MU_K_RUN = "benchmarks/results_identify_mu_k_run.json"
+MU_K_RUN_17 = "benchmarks/results_identify_mu_k_run_seed17.json"
 RESIDUAL_GAIN = "benchmarks/results_residual_gain.json"
 #: the default of session 36 (identify_lookup, the residual not scaled), its models model by model
 IDENTIFY_RUN = "benchmarks/results_identify_run.json"
@@ -108,6 +116,9 @@ SCREEN = "benchmarks/results_evaluate_screen.json"
 ENVELOPE = "docs/results/envelope/summary.json"
 ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
 ENVELOPE_IDENTIFY_RUN = "docs/results/envelope_identify_run/summary.json"
+ENVELOPE_MU_K_RUN = "docs/results/envelope_identify_mu_k_run/summary.json"
+#: the column of the session-37 default (identify_lookup_mu_k)
+MU_K_RUN_LABEL = "SAC, session-37 default (identify_lookup_mu_k)"
 #: the column of the session-36 default (identify_lookup, the residual not scaled by the gain)
 IDENTIFY_RUN_LABEL = "SAC, session-36 default (identify_lookup, residual not scaled)"
 ENVELOPE_EARLIER = EARLIER_DEFAULT_SUMMARY
@@ -543,6 +554,36 @@ def identify_contexts_mu_k() -> str:
     return identify_contexts(IDENTIFY_MU_K)
 
 
+def identify_contexts_dense() -> str:
+    """The identifying table of today's default (``identify_lookup_dense``) alone."""
+    return identify_contexts(IDENTIFY_DENSE)
+
+
+def library_choice() -> str:
+    """The denser library's choice rules on validation contexts (``benchmarks/library_choice.py``)."""
+    d = load(LIBRARY_CHOICE)
+
+    def row(label, v):
+        return [label, pct(v["mean_pct"]), pct(v["worst_pct"]), str(sum(x > -15.0 for x in v["per_context_pct"]))]
+
+    def rule(r):
+        down, stiffer, mu = r
+        return (f"down {'free' if down is None else num(down, 0)}, stiffer "
+                f"{'as softer' if stiffer is None else num(stiffer, 2)}, μ scale {num(mu, 2)}")
+
+    chosen = tuple(d["chosen"]["rule"])
+    rows = [row(f"{d['compared']['library']}, its rule ({rule(d['compared']['rule'])})", d["compared"]),
+            row(f"{d['library']} with that rule", next(r for r in d["by_rule"] if r["rule"] == d["compared"]["rule"])),
+            row(f"**{d['library']}, its rule ({rule(chosen)})**", d["chosen"])]
+    rows += [row(f"{d['library']}: {rule(r['rule'])}", r) for r in d["by_rule"][:6]]
+    rows.append(row(f"{d['library']}: the best single table per context (an oracle that knows the context)",
+                    d["best_table"]))
+    return table([f"library and choice rule ({len(d['contexts'])} validation contexts, Sobol seed {d['seed']}; "
+                  f"the first rows of {len(d['by_rule'])} tried, by worst context)",
+                  "table alone: mean vs each context's passive optimum", "worst context",
+                  "contexts above −15 %"], rows)
+
+
 def library_rule() -> str:
     from damper_env.envs.feedforward import LIBRARY_STIFFNESS_FACTOR
 
@@ -562,30 +603,54 @@ def identify_run() -> str:
     return bounded_residual(IDENTIFY_RUN, "session-36 default")
 
 
-def held_out(path: str = DEFAULT_RUN) -> str:
-    """A bounded_residual.py output's held-out contexts, one row each, and their summary."""
+def held_out(path: str = DEFAULT_RUN, previous: str | None = None) -> str:
+    """A bounded_residual.py output's held-out contexts, one row each, and their summary; with
+    ``previous`` (another run's output on the same contexts) that run's IQM beside them."""
     d = load(path)
+    prev = None if previous is None else load(previous)
+    if prev is not None and [e["context"] for e in prev["held_out_contexts"]] != [
+            e["context"] for e in d["held_out_contexts"]]:
+        raise ValueError(f"{previous} holds other held-out contexts than {path}")
     rows = []
-    for e in d["held_out_contexts"]:
+    for k, e in enumerate(d["held_out_contexts"]):
         c, v = e["context"], e["vs_passive_optimum_pct"]
         rows.append([f"{num(c['excitation_amplitude'], 0)} N/m, μ {num(c['friction_coefficient'], 3)}, "
                      f"k {num(c['contact_stiffness'] / 1e8, 2)}e8",
                      bold(f"{pct(v['iqm'])} [{num(v['ci95'][0], 1, True)}, {num(v['ci95'][1], 1, True)}]",
                           v["iqm"] > -15.0 or not e["every_seed_beats_the_passive_optimum"]),
                      pct(v["worst"]), "yes" if e["every_seed_beats_the_passive_optimum"] else "no",
-                     pct(e["vs_fixed_design_pct"]["iqm"]), pct(e["table_alone_pct"])])
+                     pct(e["vs_fixed_design_pct"]["iqm"]), pct(e["table_alone_pct"])]
+                    + ([] if prev is None else [pct(prev["held_out_contexts"][k]["vs_passive_optimum_pct"]["iqm"]),
+                                                pct(prev["held_out_contexts"][k]["table_alone_pct"])]))
     m = d["held_out"]
     rows.append([f"mean of the {m['n']} IQMs (largest)", f"{pct(m['mean_iqm_pct'])} ({pct(m['largest_iqm_pct'])})",
                  pct(m["worst_seed_pct"]), f"{m['contexts_every_seed_beats']} of {m['n']}",
-                 pct(m["mean_iqm_vs_fixed_design_pct"]), pct(m["table_alone_mean_pct"]) + " (mean)"])
+                 pct(m["mean_iqm_vs_fixed_design_pct"]), pct(m["table_alone_mean_pct"]) + " (mean)"]
+                + ([] if prev is None else [f"{pct(prev['held_out']['mean_iqm_pct'])} "
+                                            f"({pct(prev['held_out']['largest_iqm_pct'])})",
+                                            pct(prev["held_out"]["table_alone_mean_pct"]) + " (mean)"]))
     return table([f"held-out context ({d['held_out_from']})",
                   f"SAC default, {len(d['seeds'])} seeds: IQM [95 % CI] vs its passive optimum (bold: above −15 % or a "
                   "seed above the optimum)", "worst seed", "every seed below that optimum", "IQM vs the fixed design",
-                  "identifying table alone"], rows)
+                  "identifying table alone"]
+                 + ([] if prev is None else [f"{MU_K_RUN_LABEL}, IQM", "its table alone"]), rows)
+
+
+def default_held_out_7() -> str:
+    return held_out(DEFAULT_RUN, MU_K_RUN)
 
 
 def default_held_out_17() -> str:
-    return held_out(DEFAULT_RUN_17)
+    return held_out(DEFAULT_RUN_17, MU_K_RUN_17)
+
+
+def default_held_out_19() -> str:
+    return held_out(DEFAULT_RUN_19)
+
+
+def identify_mu_k_run() -> str:
+    """The session-37 default's models (``benchmarks/bounded_residual.py --models`` of them)."""
+    return bounded_residual(MU_K_RUN, "session-37 default")
 
 
 def default_run() -> str:
@@ -781,7 +846,7 @@ def _row_pct(entry: dict, name: str) -> str:
 def envelope() -> str:
     """The evaluation across contexts: every context of the grid, vs its own passive optimum."""
     new, earlier, old = load(ENVELOPE), load(ENVELOPE_EARLIER), load(ENVELOPE_NOMINAL_RUN)
-    ident = load(ENVELOPE_IDENTIFY_RUN)
+    ident = load(ENVELOPE_MU_K_RUN)
     earlier_by = {e["label"]: e for e in earlier["contexts"]}
     old_by = {e["label"]: e for e in old["contexts"]}
     ident_by = {e["label"]: e for e in ident["contexts"]}
@@ -799,17 +864,19 @@ def envelope() -> str:
     return table(["context (excitation, μ, contact stiffness)", "split", "passive optimum there",
                   f"fixed design ({fixed} kg)", "scheduled passive oracle", "synchronous law (nominal tuning)",
                   f"{DEFAULT_LABEL}: IQM [95 % CI], worst seed", "its untrained networks (the identifying table)",
-                  IDENTIFY_RUN_LABEL, "SAC, earlier envelope default (asymmetric critic, no table)", "SAC, nominal-only run"], rows)
+                  MU_K_RUN_LABEL, "SAC, earlier envelope default (asymmetric critic, no table)", "SAC, nominal-only run"], rows)
 
 
 def envelope_means() -> str:
     """Means over the contexts of each split of the per-context IQMs (and the fixed design)."""
     new, earlier, old = load(ENVELOPE), load(ENVELOPE_EARLIER), load(ENVELOPE_NOMINAL_RUN)
-    ident = load(ENVELOPE_IDENTIFY_RUN)
+    ident, mu_k = load(ENVELOPE_IDENTIFY_RUN), load(ENVELOPE_MU_K_RUN)
     rows = []
     for split in ("interpolation", "extrapolation"):
         for label, summ, group in ((DEFAULT_LABEL, new, "sac"),
                                    ("its untrained networks (the identifying table)", new, "untrained_sac"),
+                                   (MU_K_RUN_LABEL, mu_k, "sac"),
+                                   ("its untrained networks (identify_lookup_mu_k)", mu_k, "untrained_sac"),
                                    (IDENTIFY_RUN_LABEL, ident, "sac"),
                                    ("SAC, earlier envelope default (asymmetric critic, no table)", earlier, "sac"),
                                    ("SAC, nominal-only run", old, "sac")):
@@ -910,8 +977,12 @@ TABLES = {
     "identify-contexts-mu-k": identify_contexts_mu_k,
     "library-rule": library_rule,
     "identify-run": identify_run,
-    "default-held-out": held_out,
+    "identify-contexts-dense": identify_contexts_dense,
+    "library-choice": library_choice,
+    "identify-mu-k-run": identify_mu_k_run,
+    "default-held-out": default_held_out_7,
     "default-held-out-17": default_held_out_17,
+    "default-held-out-19": default_held_out_19,
     "bounded-residual": bounded_residual,
     "default-run": default_run,
     "residual-gain": residual_gain,
@@ -924,8 +995,8 @@ TABLES = {
 SOURCES = {
     "cycle": [CYCLE],
     "training-split": [SPLIT],
-    "envelope": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN, ENVELOPE_IDENTIFY_RUN],
-    "envelope-means": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN, ENVELOPE_IDENTIFY_RUN],
+    "envelope": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN, ENVELOPE_MU_K_RUN],
+    "envelope-means": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN, ENVELOPE_IDENTIFY_RUN, ENVELOPE_MU_K_RUN],
     "contexts-throughput": [THROUGHPUT],
     "envelope-pilots": [PILOTS],
     "baselines": [SUMMARY],
@@ -949,8 +1020,12 @@ SOURCES = {
     "identify-contexts-mu-k": [IDENTIFY_MU_K, CONTEXT_ORACLE],
     "library-rule": [LIBRARY_RULE],
     "identify-run": [IDENTIFY_RUN, CONTEXT_ORACLE],
-    "default-held-out": [DEFAULT_RUN],
-    "default-held-out-17": [DEFAULT_RUN_17],
+    "identify-contexts-dense": [IDENTIFY_DENSE, CONTEXT_ORACLE],
+    "library-choice": [LIBRARY_CHOICE],
+    "identify-mu-k-run": [MU_K_RUN, CONTEXT_ORACLE],
+    "default-held-out": [DEFAULT_RUN, MU_K_RUN],
+    "default-held-out-17": [DEFAULT_RUN_17, MU_K_RUN_17],
+    "default-held-out-19": [DEFAULT_RUN_19],
     "bounded-residual": [BOUNDED, CONTEXT_ORACLE],
     "default-run": [DEFAULT_RUN, CONTEXT_ORACLE],
     "residual-gain": [RESIDUAL_GAIN, CONTEXT_ORACLE],

@@ -37,17 +37,17 @@ damper_env/SemiActiveDamper-v0:
 # (level / 120 N/m)^2, so each level counts alike (the evaluation's metric is a ratio per
 # context). The actor (the controller) does not see the context: observe_context = true
 # appends it to the observation for the critic only (the asymmetric critic; agents/asymmetric.py).
-# The action is a residual on the identifying table (feedforward = identify_lookup_mu_k: the
+# The action is a residual on the identifying table (feedforward = identify_lookup_dense: the
 # nominal table for 8 decisions, then the library table nearest the context estimated from their
-# response, its library at k = 1e8 and 0.5e8 N/m, damper_env/envs/feedforward.py), bounded by
+# response, its library at k = 0.5e8, 1e8 and 2e8 N/m, damper_env/envs/feedforward.py), bounded by
 # residual_scale = 0.03 (at most 0.36 kN on each load term) times the table's gain
 # (residual_gain = true: the residual's loads scale with the level, as the table's).
 # ResidualMlpPolicy (agents/residual.py) starts at the zero residual, so the untrained policy
 # plays the table exactly, and trains the critic alone for the first 5000 gradient steps;
 # target_entropy -20 and reward_blades = max (the larger blade's tip and stress). Over 10 seeds
-# it meets issue 18's per-context bar on the evaluation grid (README, Across the operating
-# envelope), but the credit is the table's: the learned residual is 0.0-2.6 points above the
-# table alone at every context of the nominal point and the interpolation
+# it meets issue 18's per-context bar on the evaluation grid and at 48 held-out contexts
+# (README, Across the operating envelope), but the credit is the table's: the learned residual
+# is up to 1.8 points above the table alone at the nominal point and the interpolation contexts
 # (benchmarks/bounded_residual.py). 30k decisions: the same run at 60k (session 36's
 # configuration, docs/results/models_identify_rs03) took 881 s alone, over issue 18's 10 minutes,
 # and its evaluation return did not move from 30k to 60k decisions (each seed within 4 %).
@@ -65,6 +65,9 @@ damper_env/SemiActiveDamper-v0:
 #     python train.py --algo sac --conf-file agents/hyperparams/sac_identify.yml
 #   that configuration at 60k decisions (docs/results/models_identify_rs03):
 #     python train.py --algo sac --conf-file agents/hyperparams/sac_identify.yml --total-timesteps 60000
+#   the session-37 default (identify_lookup_mu_k, its library at k = 1e8 and 0.5e8 N/m only; 10
+#   seeds in docs/results/models_envelope_identify_mu_k), its YAML kept as it was:
+#     python train.py --algo sac --conf-file agents/hyperparams/sac_identify_mu_k.yml
 damper_env/SemiActiveDamperCycle-v0:
   env_kwargs:
     resonance_fraction: 0.5
@@ -72,7 +75,7 @@ damper_env/SemiActiveDamperCycle-v0:
     contexts: envelope
     reward_normalization: excitation
     observe_context: true
-    feedforward: identify_lookup_mu_k
+    feedforward: identify_lookup_dense
     reward_blades: max
     residual_scale: 0.03
     residual_gain: true

@@ -158,7 +158,9 @@ def test_conf_file_gives_the_earlier_envelope_default_as_its_models_recorded_it(
     assert training.load_hyperparams("sac", {}, conf_file=conf) == rec["hyperparams"]
     assert training.default_env_for("sac", conf) == training.DEFAULT_ENV_ID
     # and the default YAML is another configuration (the identifying table's residual)
-    assert training.load_hyperparams("sac", {})["env_kwargs"]["feedforward"] == "identify_lookup_mu_k"
+    from damper_env.envs.feedforward import LIBRARIES
+
+    assert training.load_hyperparams("sac", {})["env_kwargs"]["feedforward"] in LIBRARIES
 
 
 def test_conf_file_gives_the_session_36_default_as_its_models_recorded_it():
@@ -174,6 +176,28 @@ def test_conf_file_gives_the_session_36_default_as_its_models_recorded_it():
     assert {k: v for k, v in now.items() if k != "env_kwargs"} == {
         k: v for k, v in rec["hyperparams"].items() if k != "env_kwargs"}
     assert now["env_kwargs"]["residual_gain"] is True
+
+
+def test_the_committed_default_models_are_the_default_yaml():
+    # the README's default figures come from docs/results/models_envelope_identify_dense: every
+    # seed recorded the hyperparameters that `python train.py --algo sac` loads today
+    now = training.load_hyperparams("sac", {})
+    cfgs = sorted((ROOT / "docs/results/models_envelope_identify_dense").glob("sac_seed*/config.yml"))
+    assert len(cfgs) == 10
+    for cfg in cfgs:
+        assert yaml.safe_load(cfg.read_text())["hyperparams"] == now, cfg
+
+
+def test_conf_file_gives_the_session_37_default_as_its_models_recorded_it():
+    # agents/hyperparams/sac_identify_mu_k.yml is the per-cycle entry of sac.yml before the library
+    # gained its stiff tables (identify_lookup_dense): the hyperparameters its models recorded
+    rec = yaml.safe_load((ROOT / "docs/results/models_envelope_identify_mu_k/sac_seed0/config.yml").read_text())
+    conf = ROOT / "agents/hyperparams/sac_identify_mu_k.yml"
+    assert training.load_hyperparams("sac", {}, conf_file=conf) == rec["hyperparams"]
+    now = training.load_hyperparams("sac", {})
+    assert now["env_kwargs"]["feedforward"] != rec["hyperparams"]["env_kwargs"]["feedforward"]
+    assert {**now, "env_kwargs": {**now["env_kwargs"], "feedforward": None}} == {
+        **rec["hyperparams"], "env_kwargs": {**rec["hyperparams"]["env_kwargs"], "feedforward": None}}
 
 
 def test_a_bad_conf_file_is_refused_before_any_run_folder(tmp_path):
