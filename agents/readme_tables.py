@@ -109,6 +109,7 @@ DEFAULT_RUN_19 = "benchmarks/results_default_run_seed19.json"
 #: the default of session 37 (identify_lookup_mu_k), its models model by model, and at seed 17's contexts
 MU_K_RUN = "benchmarks/results_identify_mu_k_run.json"
 MU_K_RUN_17 = "benchmarks/results_identify_mu_k_run_seed17.json"
+MU_K_RUN_19 = "benchmarks/results_identify_mu_k_run_seed19.json"
 RESIDUAL_GAIN = "benchmarks/results_residual_gain.json"
 #: the default of session 36 (identify_lookup, the residual not scaled), its models model by model
 IDENTIFY_RUN = "benchmarks/results_identify_run.json"
@@ -645,7 +646,7 @@ def default_held_out_17() -> str:
 
 
 def default_held_out_19() -> str:
-    return held_out(DEFAULT_RUN_19)
+    return held_out(DEFAULT_RUN_19, MU_K_RUN_19)
 
 
 def identify_mu_k_run() -> str:
@@ -1025,7 +1026,7 @@ SOURCES = {
     "identify-mu-k-run": [MU_K_RUN, CONTEXT_ORACLE],
     "default-held-out": [DEFAULT_RUN, MU_K_RUN],
     "default-held-out-17": [DEFAULT_RUN_17, MU_K_RUN_17],
-    "default-held-out-19": [DEFAULT_RUN_19],
+    "default-held-out-19": [DEFAULT_RUN_19, MU_K_RUN_19],
     "bounded-residual": [BOUNDED, CONTEXT_ORACLE],
     "default-run": [DEFAULT_RUN, CONTEXT_ORACLE],
     "residual-gain": [RESIDUAL_GAIN, CONTEXT_ORACLE],
