@@ -42,6 +42,10 @@ LOOKUP_CONTEXTS = ROOT / "benchmarks" / "results_lookup_contexts.json"
 SHIFT_HZ = 0.025
 #: the Sobol seed of the held-out contexts (the estimator's are 11 and 12)
 HELD_OUT_SEED = 7
+#: every held-out set drawn so far: seed 7, then 17 (after session 37's choices) and 19 (after session 38's)
+HELD_OUT_SEEDS = (HELD_OUT_SEED, 17, 19)
+#: the Sobol seeds of the library rules' validation contexts (library_rule.py, library_choice.py)
+RULE_SEEDS = (13, 15)
 
 
 def results_path(feedforward: str = "identify_lookup") -> Path:
@@ -160,7 +164,9 @@ def main(argv=None) -> dict:
     args = ap.parse_args(argv)
     if args.held_out < 0:
         ap.error(f"--held-out={args.held_out} must be >= 0")
-    if args.held_out_seed in (11, 12, 13, 15):
+    from agents.context_estimator import TEST_SEED, TRAIN_SEED
+
+    if args.held_out_seed in (TRAIN_SEED, TEST_SEED, *RULE_SEEDS):
         ap.error(f"--held-out-seed={args.held_out_seed} draws the estimator's (11, 12) or the library rules' (13, 15) "
                  "contexts; take another seed")
     ff = args.feedforward

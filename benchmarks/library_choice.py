@@ -38,8 +38,13 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
-#: Sobol seeds that other benchmarks or the estimator use, refused here
-RESERVED_SEEDS = (7, 11, 12, 13, 17, 19)
+from identify_contexts import HELD_OUT_SEEDS, RULE_SEEDS  # noqa: E402
+
+from agents.context_estimator import TEST_SEED, TRAIN_SEED  # noqa: E402
+
+#: Sobol seeds that other benchmarks or the estimator use, refused here: the held-out sets, the
+#: estimator's and library_rule.py's (this benchmark's own, RULE_SEEDS[1], is its default)
+RESERVED_SEEDS = (*HELD_OUT_SEEDS, TRAIN_SEED, TEST_SEED, RULE_SEEDS[0])
 #: the choice rules tried: (down_factor, stiffer_factor, mu_scale) of ContextIdentifyingTable (None: as in choose)
 RULES = tuple(itertools.product((None, 2.0, 3.0, 4.0, 6.0), (None, 1.5, 1.25), (0.1, 0.07, 0.15)))
 
@@ -100,12 +105,18 @@ def _pct(peak: float, row: dict) -> float:
     return 100.0 * (peak / row["passive"]["band_peak_m"] - 1.0)
 
 
+def _score(per_context_pct: list[float]) -> dict:
+    """Per-context figures (% against each context's passive optimum), their mean and the worst."""
+    return {"per_context_pct": per_context_pct, "mean_pct": float(np.mean(per_context_pct)),
+            "worst_pct": float(np.max(per_context_pct))}
+
+
 def main(argv=None) -> dict:
     from damper_env.envs.feedforward import LIBRARIES, LIBRARY_MU_SCALE, LIBRARY_RULES
 
     ap = argparse.ArgumentParser(description=(__doc__ or "").strip().splitlines()[0])
     ap.add_argument("--library", default="identify_lookup_dense", choices=list(LIBRARIES))
-    ap.add_argument("--seed", type=int, default=15)
+    ap.add_argument("--seed", type=int, default=RULE_SEEDS[1])
     ap.add_argument("--n", type=int, default=32)
     ap.add_argument("--out", default=None, help="default: benchmarks/results_library_choice.json")
     ap.add_argument("--compare", default="identify_lookup_mu_k", choices=list(LIBRARIES),
@@ -114,6 +125,9 @@ def main(argv=None) -> dict:
     ap.add_argument("--rescore", default=None, metavar="FILE",
                     help="score the rules again on this output's played tables, without playing them (writes FILE)")
     args = ap.parse_args(argv)
+    old = json.loads(Path(args.rescore).read_text()) if args.rescore else None
+    if old is not None:  # the file says which library and seed it played
+        args.library, args.seed, args.out = old["library"], old["seed"], args.rescore
     small, large = LIBRARIES[args.compare], LIBRARIES[args.library]
     if large[: len(small)] != small:
         ap.error(f"--compare {args.compare}: its tables {list(small)} are not the first of {args.library}'s")
@@ -124,12 +138,11 @@ def main(argv=None) -> dict:
     from agents.context_estimator import sample_contexts
 
     t0 = time.time()
-    if args.rescore:
-        old = json.loads(Path(args.rescore).read_text())
-        args.library, args.seed, args.out, rows = old["library"], old["seed"], args.rescore, old["contexts"]
-        if len(rows[0]["tables"]) != 1 + len(LIBRARIES[args.library]):
+    if old is not None:
+        rows = old["contexts"]
+        if len(rows[0]["tables"]) != 1 + len(large):
             ap.error(f"--rescore {args.rescore}: {len(rows[0]['tables'])} tables played, {args.library} has "
-                     f"{1 + len(LIBRARIES[args.library])}")
+                     f"{1 + len(large)}")
     else:
         ctxs = sample_contexts(args.n, args.seed)
         with ProcessPoolExecutor(args.workers) as ex:
@@ -137,25 +150,25 @@ def main(argv=None) -> dict:
     ff = _library(args.library)
     out = {"library": args.library, "seed": args.seed, "contexts": rows, "by_rule": [], "best_table": {}}
     for rule in RULES:
-        v = [_pct(p, r) for p, r in zip(rule_band_peaks(ff, rows, rule), rows)]
-        out["by_rule"].append({"rule": list(rule), "per_context_pct": v,
-                               "mean_pct": float(np.mean(v)), "worst_pct": float(np.max(v))})
+        peaks = rule_band_peaks(ff, rows, rule)
+        out["by_rule"].append({"rule": list(rule), **_score([_pct(p, r) for p, r in zip(peaks, rows)])})
     out["by_rule"].sort(key=lambda x: (x["worst_pct"], x["mean_pct"]))
     for x in out["by_rule"][:10]:
         print(f"rule (down, stiffer, mu scale) {tuple(x['rule'])}: worst {x['worst_pct']:+.1f} %, "
               f"mean {x['mean_pct']:+.1f} %", flush=True)
     for key, name in (("chosen", args.library), ("compared", args.compare)):
-        rule = tuple(LIBRARY_MU_SCALE if x is None and k == 2 else x for k, x in enumerate(LIBRARY_RULES[name]))
-        n = 1 + len(LIBRARIES[name])  # the nominal table and the named ones
-        sub = [dict(r, tables=r["tables"][:n]) for r in rows]
-        v = [_pct(p, r) for p, r in zip(rule_band_peaks(_library(name), sub, rule), sub)]
-        out[key] = {"library": name, "rule": list(rule), "per_context_pct": v, "mean_pct": float(np.mean(v)),
-                    "worst_pct": float(np.max(v))}
-        print(f"{name} with its rule {rule}: worst {np.max(v):+.1f} %, mean {np.mean(v):+.1f} %")
-    best = [min(_pct(t["band_peak_m"], r) for t in r["tables"]) for r in rows]
-    out["best_table"] = {"per_context_pct": best, "mean_pct": float(np.mean(best)), "worst_pct": float(np.max(best))}
-    print(f"best single table per context: mean {np.mean(best):+.1f} %, worst {np.max(best):+.1f} %")
-    out["wall_time_s"] = old["wall_time_s"] if args.rescore else round(time.time() - t0, 1)
+        # the library's own rule, its mu scale written out (None there means LIBRARY_MU_SCALE)
+        down, stiffer, mu_scale = LIBRARY_RULES[name]
+        rule = (down, stiffer, LIBRARY_MU_SCALE if mu_scale is None else mu_scale)
+        sub = [dict(r, tables=r["tables"][: 1 + len(LIBRARIES[name])]) for r in rows]  # the nominal table and its own
+        lib = ff if name == args.library else _library(name)
+        out[key] = {"library": name, "rule": list(rule),
+                    **_score([_pct(p, r) for p, r in zip(rule_band_peaks(lib, sub, rule), sub)])}
+        print(f"{name} with its rule {rule}: worst {out[key]['worst_pct']:+.1f} %, mean {out[key]['mean_pct']:+.1f} %")
+    out["best_table"] = _score([min(_pct(t["band_peak_m"], r) for t in r["tables"]) for r in rows])
+    print(f"best single table per context: mean {out['best_table']['mean_pct']:+.1f} %, "
+          f"worst {out['best_table']['worst_pct']:+.1f} %")
+    out["wall_time_s"] = old["wall_time_s"] if old is not None else round(time.time() - t0, 1)
     path = Path(args.out) if args.out else ROOT / "benchmarks" / "results_library_choice.json"
     path.write_text(json.dumps(out, indent=1))
     print(f"wrote {path} in {out['wall_time_s']} s")

@@ -27,8 +27,10 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
+from identify_contexts import RULE_SEEDS  # noqa: E402
+
 #: the Sobol seed of the validation contexts
-SEED = 13
+SEED = RULE_SEEDS[0]
 #: the factors tried (None: LIBRARY_STIFFNESS_FACTOR both ways)
 FACTORS = (None, 1.6, 1.5, 1.4, 1.25)
 
