@@ -21,6 +21,8 @@ from functools import cache
 from pathlib import Path
 from statistics import median
 
+import numpy as np
+
 from agents.evaluation.context_report import EARLIER_DEFAULT_SUMMARY, context_entry
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -111,6 +113,11 @@ MU_K_RUN = "benchmarks/results_identify_mu_k_run.json"
 MU_K_RUN_17 = "benchmarks/results_identify_mu_k_run_seed17.json"
 MU_K_RUN_19 = "benchmarks/results_identify_mu_k_run_seed19.json"
 RESIDUAL_GAIN = "benchmarks/results_residual_gain.json"
+#: issue 20's attempt: the default stopped at 15k decisions (its first half), model by model, on
+#: the grid and at the three held-out sets; and its evaluate.py --contexts envelope
+HALF_RUN = ("benchmarks/results_default_15k_run.json", "benchmarks/results_default_15k_run_seed17.json",
+            "benchmarks/results_default_15k_run_seed19.json")
+ENVELOPE_HALF_RUN = "docs/results/envelope_15k_run/summary.json"
 #: the default of session 36 (identify_lookup, the residual not scaled), its models model by model
 IDENTIFY_RUN = "benchmarks/results_identify_run.json"
 SCREEN = "benchmarks/results_evaluate_screen.json"
@@ -659,6 +666,51 @@ def default_run() -> str:
     return bounded_residual(DEFAULT_RUN, "SAC default")
 
 
+def half_run() -> str:
+    """Issue 20's attempt: the default's first 15k decisions against its 30k, seed by seed (the same
+    seeds: each 15k run is its 30k run's first half, bit for bit), per context and held-out set."""
+    full = [load(p) for p in (DEFAULT_RUN, DEFAULT_RUN_17, DEFAULT_RUN_19)]
+    half = [load(p) for p in HALF_RUN]
+    rows = []
+
+    def row(label, a, b):
+        va, vb = a["vs_passive_optimum_pct"], b["vs_passive_optimum_pct"]
+        d = np.asarray(a["per_seed_pct"]) - np.asarray(b["per_seed_pct"])
+        fails = va["iqm"] > -15.0 or not a["every_seed_beats_the_passive_optimum"]
+        return [label, pct(vb["iqm"]), bold(pct(va["iqm"]), fails), num(va["iqm"] - vb["iqm"], 1, True),
+                pct(vb["worst"]), bold(pct(va["worst"]), va["worst"] >= 0.0), num(float(d.max()), 1, True),
+                str(int((d > 2.0).sum()))]
+
+    for a, b in zip(half[0]["contexts"], full[0]["contexts"]):
+        if a["context"] != b["context"]:
+            raise ValueError(f"{HALF_RUN[0]} and {DEFAULT_RUN} hold other contexts")
+        if a["split"] == "extrapolation":
+            continue
+        c = a["context"]
+        rows.append(row(f"{a['split']}: {c['excitation_amplitude']:g} N/m, μ {c['friction_coefficient']:g}, "
+                        f"k {c['contact_stiffness'] / 1e8:g}e8", a, b))
+    for a, b in zip(half, full):
+        if [e["context"] for e in a["held_out_contexts"]] != [e["context"] for e in b["held_out_contexts"]]:
+            raise ValueError("the 15k and 30k outputs hold other held-out contexts")
+        for ea, eb in zip(a["held_out_contexts"], b["held_out_contexts"]):
+            fails = ea["vs_passive_optimum_pct"]["iqm"] > -15.0 or not ea["every_seed_beats_the_passive_optimum"]
+            if fails or not eb["every_seed_beats_the_passive_optimum"]:
+                c = ea["context"]
+                rows.append(row(f"held-out ({a['held_out_from'].split('/')[-1]}): {num(c['excitation_amplitude'], 0)} "
+                                f"N/m, μ {num(c['friction_coefficient'], 3)}, k {num(c['contact_stiffness'] / 1e8, 2)}e8",
+                                ea, eb))
+        ma, mb = a["held_out"], b["held_out"]
+        rows.append([f"held-out ({a['held_out_from'].split('/')[-1]}): mean of the {ma['n']} IQMs (largest)",
+                     f"{pct(mb['mean_iqm_pct'])} ({pct(mb['largest_iqm_pct'])})",
+                     f"{pct(ma['mean_iqm_pct'])} ({pct(ma['largest_iqm_pct'])})",
+                     num(ma["mean_iqm_pct"] - mb["mean_iqm_pct"], 1, True), pct(mb["worst_seed_pct"]),
+                     bold(pct(ma["worst_seed_pct"]), ma["worst_seed_pct"] >= 0.0), "",
+                     f"every seed below the optimum at {ma['contexts_every_seed_beats']} of {ma['n']}"])
+    return table(["context", "default, 30k decisions: IQM vs the passive optimum", "its first 15k decisions: IQM "
+                  "(bold: above −15 % or a seed above the optimum)", "change (points)", "worst seed, 30k",
+                  "worst seed, 15k", "largest change of one seed (points)", "seeds more than 2 points worse"], rows)
+
+
 def residual_gain() -> str:
     """The default with the residual scaled by the table's gain (``residual_gain=True``)."""
     return bounded_residual(RESIDUAL_GAIN, "the default with residual_gain=True")
@@ -987,6 +1039,7 @@ TABLES = {
     "bounded-residual": bounded_residual,
     "default-run": default_run,
     "residual-gain": residual_gain,
+    "half-run": half_run,
     "learning-pilots": learning_pilots,
     "objective-mismatch": objective_mismatch,
     "exploration-noise": exploration_noise,
@@ -1030,6 +1083,7 @@ SOURCES = {
     "bounded-residual": [BOUNDED, CONTEXT_ORACLE],
     "default-run": [DEFAULT_RUN, CONTEXT_ORACLE],
     "residual-gain": [RESIDUAL_GAIN, CONTEXT_ORACLE],
+    "half-run": [DEFAULT_RUN, DEFAULT_RUN_17, DEFAULT_RUN_19, *HALF_RUN],
     "learning-pilots": [PILOTS23, LOOKUP, IDENTIFY],
     "objective-mismatch": [MISMATCH],
     "exploration-noise": [NOISE],

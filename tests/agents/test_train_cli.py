@@ -188,6 +188,25 @@ def test_the_committed_default_models_are_the_default_yaml():
         assert yaml.safe_load(cfg.read_text())["hyperparams"] == now, cfg
 
 
+def test_the_15k_attempt_is_the_default_stopped_at_half_its_run():
+    # issue 20's attempt (README, Performance: Training): docs/results/models_envelope_identify_dense_15k
+    # recorded today's default hyperparameters but n_timesteps, and with a constant learning rate
+    # each seed's evaluations are its 30k run's at every shared timestep, bit for bit
+    now = training.load_hyperparams("sac", {})
+    assert isinstance(now["learning_rate"], float)
+    half, full = ROOT / "docs/results/models_envelope_identify_dense_15k", ROOT / "docs/results/models_envelope_identify_dense"
+    cfgs = sorted(half.glob("sac_seed*/config.yml"))
+    assert len(cfgs) == 10
+    for cfg in cfgs:
+        rec = yaml.safe_load(cfg.read_text())["hyperparams"]
+        assert rec["n_timesteps"] == 15000 and {**rec, "n_timesteps": now["n_timesteps"]} == now, cfg
+        a, b = (np.load(d / cfg.parent.name / "evaluations.npz") for d in (half, full))
+        shared = np.intersect1d(a["timesteps"], b["timesteps"])
+        assert len(shared) == 10 and shared[-1] == 15000
+        ia, ib = (np.searchsorted(x["timesteps"], shared) for x in (a, b))
+        assert np.array_equal(a["results"][ia], b["results"][ib]), cfg
+
+
 def test_conf_file_gives_the_session_37_default_as_its_models_recorded_it():
     # agents/hyperparams/sac_identify_mu_k.yml is the per-cycle entry of sac.yml before the library
     # gained its stiff tables (identify_lookup_dense): the hyperparameters its models recorded
