@@ -99,8 +99,11 @@ CONTEXT_ORACLE = "benchmarks/results_context_oracle.json"
 IDENTIFY = "benchmarks/results_identify_contexts.json"
 IDENTIFY_MU_K = "benchmarks/results_identify_contexts_mu_k.json"
 IDENTIFY_DENSE = "benchmarks/results_identify_contexts_dense.json"
+IDENTIFY_LOW_MU = "benchmarks/results_identify_contexts_low_mu.json"
 #: the choice rule of the denser library on validation contexts (benchmarks/library_choice.py)
 LIBRARY_CHOICE = "benchmarks/results_library_choice.json"
+#: the same for the low-mu library (its rule is the denser library's)
+LIBRARY_CHOICE_LOW_MU = "benchmarks/results_library_choice_low_mu.json"
 LIBRARY_RULE = "benchmarks/results_library_rule.json"
 BOUNDED = "benchmarks/results_bounded_residual.json"
 DEFAULT_RUN = "benchmarks/results_default_run.json"
@@ -112,6 +115,10 @@ DEFAULT_RUN_19 = "benchmarks/results_default_run_seed19.json"
 MU_K_RUN = "benchmarks/results_identify_mu_k_run.json"
 MU_K_RUN_17 = "benchmarks/results_identify_mu_k_run_seed17.json"
 MU_K_RUN_19 = "benchmarks/results_identify_mu_k_run_seed19.json"
+#: the default of session 38 (identify_lookup_dense), its models model by model, at seeds 7, 17 and 19
+DENSE_RUN = "benchmarks/results_identify_dense_run.json"
+DENSE_RUN_17 = "benchmarks/results_identify_dense_run_seed17.json"
+DENSE_RUN_19 = "benchmarks/results_identify_dense_run_seed19.json"
 RESIDUAL_GAIN = "benchmarks/results_residual_gain.json"
 #: issue 20's attempt: the default stopped at 15k decisions (its first half), model by model, on
 #: the grid and at the three held-out sets; and its evaluate.py --contexts envelope
@@ -125,6 +132,9 @@ ENVELOPE = "docs/results/envelope/summary.json"
 ENVELOPE_NOMINAL_RUN = "docs/results/envelope_nominal_run/summary.json"
 ENVELOPE_IDENTIFY_RUN = "docs/results/envelope_identify_run/summary.json"
 ENVELOPE_MU_K_RUN = "docs/results/envelope_identify_mu_k_run/summary.json"
+ENVELOPE_DENSE_RUN = "docs/results/envelope_identify_dense_run/summary.json"
+#: the column of the session-38 default (identify_lookup_dense)
+DENSE_RUN_LABEL = "SAC, session-38 default (identify_lookup_dense)"
 #: the column of the session-37 default (identify_lookup_mu_k)
 MU_K_RUN_LABEL = "SAC, session-37 default (identify_lookup_mu_k)"
 #: the column of the session-36 default (identify_lookup, the residual not scaled by the gain)
@@ -563,13 +573,18 @@ def identify_contexts_mu_k() -> str:
 
 
 def identify_contexts_dense() -> str:
-    """The identifying table of today's default (``identify_lookup_dense``) alone."""
+    """The identifying table of the session-38 default (``identify_lookup_dense``) alone."""
     return identify_contexts(IDENTIFY_DENSE)
 
 
-def library_choice() -> str:
-    """The denser library's choice rules on validation contexts (``benchmarks/library_choice.py``)."""
-    d = load(LIBRARY_CHOICE)
+def identify_contexts_low_mu() -> str:
+    """The identifying table of today's default (``identify_lookup_low_mu``) alone."""
+    return identify_contexts(IDENTIFY_LOW_MU)
+
+
+def library_choice(path: str = LIBRARY_CHOICE) -> str:
+    """A library's choice rules on validation contexts (``benchmarks/library_choice.py``)."""
+    d = load(path)
 
     def row(label, v):
         return [label, pct(v["mean_pct"]), pct(v["worst_pct"]), str(sum(x > -15.0 for x in v["per_context_pct"]))]
@@ -592,6 +607,10 @@ def library_choice() -> str:
                   "contexts above −15 %"], rows)
 
 
+def library_choice_low_mu() -> str:
+    return library_choice(LIBRARY_CHOICE_LOW_MU)
+
+
 def library_rule() -> str:
     from damper_env.envs.feedforward import LIBRARY_STIFFNESS_FACTOR
 
@@ -611,14 +630,15 @@ def identify_run() -> str:
     return bounded_residual(IDENTIFY_RUN, "session-36 default")
 
 
-def held_out(path: str = DEFAULT_RUN, previous: str | None = None) -> str:
+def held_out(path: str = DEFAULT_RUN, previous: tuple = ()) -> str:
     """A bounded_residual.py output's held-out contexts, one row each, and their summary; with
-    ``previous`` (another run's output on the same contexts) that run's IQM beside them."""
+    ``previous`` ((output, label) of other runs on the same contexts) each run's IQM and its table
+    alone beside them."""
     d = load(path)
-    prev = None if previous is None else load(previous)
-    if prev is not None and [e["context"] for e in prev["held_out_contexts"]] != [
-            e["context"] for e in d["held_out_contexts"]]:
-        raise ValueError(f"{previous} holds other held-out contexts than {path}")
+    prevs = [(load(p), label) for p, label in previous]
+    for (prev, _), (p, _) in zip(prevs, previous):
+        if [e["context"] for e in prev["held_out_contexts"]] != [e["context"] for e in d["held_out_contexts"]]:
+            raise ValueError(f"{p} holds other held-out contexts than {path}")
     rows = []
     for k, e in enumerate(d["held_out_contexts"]):
         c, v = e["context"], e["vs_passive_optimum_pct"]
@@ -628,32 +648,37 @@ def held_out(path: str = DEFAULT_RUN, previous: str | None = None) -> str:
                           v["iqm"] > -15.0 or not e["every_seed_beats_the_passive_optimum"]),
                      pct(v["worst"]), "yes" if e["every_seed_beats_the_passive_optimum"] else "no",
                      pct(e["vs_fixed_design_pct"]["iqm"]), pct(e["table_alone_pct"])]
-                    + ([] if prev is None else [pct(prev["held_out_contexts"][k]["vs_passive_optimum_pct"]["iqm"]),
-                                                pct(prev["held_out_contexts"][k]["table_alone_pct"])]))
+                    + [x for prev, _ in prevs for x in (pct(prev["held_out_contexts"][k]["vs_passive_optimum_pct"]["iqm"]),
+                                                       pct(prev["held_out_contexts"][k]["table_alone_pct"]))])
     m = d["held_out"]
     rows.append([f"mean of the {m['n']} IQMs (largest)", f"{pct(m['mean_iqm_pct'])} ({pct(m['largest_iqm_pct'])})",
                  pct(m["worst_seed_pct"]), f"{m['contexts_every_seed_beats']} of {m['n']}",
                  pct(m["mean_iqm_vs_fixed_design_pct"]), pct(m["table_alone_mean_pct"]) + " (mean)"]
-                + ([] if prev is None else [f"{pct(prev['held_out']['mean_iqm_pct'])} "
-                                            f"({pct(prev['held_out']['largest_iqm_pct'])})",
-                                            pct(prev["held_out"]["table_alone_mean_pct"]) + " (mean)"]))
+                + [x for prev, _ in prevs for x in (f"{pct(prev['held_out']['mean_iqm_pct'])} "
+                                                    f"({pct(prev['held_out']['largest_iqm_pct'])})",
+                                                    pct(prev["held_out"]["table_alone_mean_pct"]) + " (mean)")])
     return table([f"held-out context ({d['held_out_from']})",
                   f"SAC default, {len(d['seeds'])} seeds: IQM [95 % CI] vs its passive optimum (bold: above −15 % or a "
                   "seed above the optimum)", "worst seed", "every seed below that optimum", "IQM vs the fixed design",
-                  "identifying table alone"]
-                 + ([] if prev is None else [f"{MU_K_RUN_LABEL}, IQM", "its table alone"]), rows)
+                  "identifying table alone"] + [x for _, label in prevs for x in (f"{label}, IQM", "its table alone")],
+                 rows)
 
 
 def default_held_out_7() -> str:
-    return held_out(DEFAULT_RUN, MU_K_RUN)
+    return held_out(DEFAULT_RUN, ((DENSE_RUN, DENSE_RUN_LABEL),))
 
 
 def default_held_out_17() -> str:
-    return held_out(DEFAULT_RUN_17, MU_K_RUN_17)
+    return held_out(DEFAULT_RUN_17, ((DENSE_RUN_17, DENSE_RUN_LABEL),))
 
 
 def default_held_out_19() -> str:
-    return held_out(DEFAULT_RUN_19, MU_K_RUN_19)
+    return held_out(DEFAULT_RUN_19, ((DENSE_RUN_19, DENSE_RUN_LABEL),))
+
+
+def identify_dense_run() -> str:
+    """The session-38 default's models (``benchmarks/bounded_residual.py --models`` of them)."""
+    return bounded_residual(DENSE_RUN, "session-38 default")
 
 
 def identify_mu_k_run() -> str:
@@ -669,7 +694,7 @@ def default_run() -> str:
 def half_run() -> str:
     """Issue 20's attempt: the default's first 15k decisions against its 30k, seed by seed (the same
     seeds: each 15k run is its 30k run's first half, bit for bit), per context and held-out set."""
-    full = [load(p) for p in (DEFAULT_RUN, DEFAULT_RUN_17, DEFAULT_RUN_19)]
+    full = [load(p) for p in (DENSE_RUN, DENSE_RUN_17, DENSE_RUN_19)]
     half = [load(p) for p in HALF_RUN]
     rows = []
 
@@ -683,7 +708,7 @@ def half_run() -> str:
 
     for a, b in zip(half[0]["contexts"], full[0]["contexts"]):
         if a["context"] != b["context"]:
-            raise ValueError(f"{HALF_RUN[0]} and {DEFAULT_RUN} hold other contexts")
+            raise ValueError(f"{HALF_RUN[0]} and {DENSE_RUN} hold other contexts")
         if a["split"] == "extrapolation":
             continue
         c = a["context"]
@@ -706,7 +731,8 @@ def half_run() -> str:
                      num(ma["mean_iqm_pct"] - mb["mean_iqm_pct"], 1, True), pct(mb["worst_seed_pct"]),
                      bold(pct(ma["worst_seed_pct"]), ma["worst_seed_pct"] >= 0.0), "",
                      f"every seed below the optimum at {ma['contexts_every_seed_beats']} of {ma['n']}"])
-    return table(["context", "default, 30k decisions: IQM vs the passive optimum", "its first 15k decisions: IQM "
+    return table(["context", "session-38 default, 30k decisions: IQM vs the passive optimum",
+                  "its first 15k decisions: IQM "
                   "(bold: above −15 % or a seed above the optimum)", "change (points)", "worst seed, 30k",
                   "worst seed, 15k", "largest change of one seed (points)", "seeds more than 2 points worse"], rows)
 
@@ -899,7 +925,7 @@ def _row_pct(entry: dict, name: str) -> str:
 def envelope() -> str:
     """The evaluation across contexts: every context of the grid, vs its own passive optimum."""
     new, earlier, old = load(ENVELOPE), load(ENVELOPE_EARLIER), load(ENVELOPE_NOMINAL_RUN)
-    ident = load(ENVELOPE_MU_K_RUN)
+    ident = load(ENVELOPE_DENSE_RUN)
     earlier_by = {e["label"]: e for e in earlier["contexts"]}
     old_by = {e["label"]: e for e in old["contexts"]}
     ident_by = {e["label"]: e for e in ident["contexts"]}
@@ -917,17 +943,20 @@ def envelope() -> str:
     return table(["context (excitation, μ, contact stiffness)", "split", "passive optimum there",
                   f"fixed design ({fixed} kg)", "scheduled passive oracle", "synchronous law (nominal tuning)",
                   f"{DEFAULT_LABEL}: IQM [95 % CI], worst seed", "its untrained networks (the identifying table)",
-                  MU_K_RUN_LABEL, "SAC, earlier envelope default (asymmetric critic, no table)", "SAC, nominal-only run"], rows)
+                  DENSE_RUN_LABEL, "SAC, earlier envelope default (asymmetric critic, no table)",
+                  "SAC, nominal-only run"], rows)
 
 
 def envelope_means() -> str:
     """Means over the contexts of each split of the per-context IQMs (and the fixed design)."""
     new, earlier, old = load(ENVELOPE), load(ENVELOPE_EARLIER), load(ENVELOPE_NOMINAL_RUN)
-    ident, mu_k = load(ENVELOPE_IDENTIFY_RUN), load(ENVELOPE_MU_K_RUN)
+    ident, mu_k, dense = load(ENVELOPE_IDENTIFY_RUN), load(ENVELOPE_MU_K_RUN), load(ENVELOPE_DENSE_RUN)
     rows = []
     for split in ("interpolation", "extrapolation"):
         for label, summ, group in ((DEFAULT_LABEL, new, "sac"),
                                    ("its untrained networks (the identifying table)", new, "untrained_sac"),
+                                   (DENSE_RUN_LABEL, dense, "sac"),
+                                   ("its untrained networks (identify_lookup_dense)", dense, "untrained_sac"),
                                    (MU_K_RUN_LABEL, mu_k, "sac"),
                                    ("its untrained networks (identify_lookup_mu_k)", mu_k, "untrained_sac"),
                                    (IDENTIFY_RUN_LABEL, ident, "sac"),
@@ -1031,6 +1060,9 @@ TABLES = {
     "library-rule": library_rule,
     "identify-run": identify_run,
     "identify-contexts-dense": identify_contexts_dense,
+    "identify-contexts-low-mu": identify_contexts_low_mu,
+    "library-choice-low-mu": library_choice_low_mu,
+    "identify-dense-run": identify_dense_run,
     "library-choice": library_choice,
     "identify-mu-k-run": identify_mu_k_run,
     "default-held-out": default_held_out_7,
@@ -1049,8 +1081,9 @@ TABLES = {
 SOURCES = {
     "cycle": [CYCLE],
     "training-split": [SPLIT],
-    "envelope": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN, ENVELOPE_MU_K_RUN],
-    "envelope-means": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN, ENVELOPE_IDENTIFY_RUN, ENVELOPE_MU_K_RUN],
+    "envelope": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN, ENVELOPE_DENSE_RUN],
+    "envelope-means": [ENVELOPE, ENVELOPE_EARLIER, ENVELOPE_NOMINAL_RUN, ENVELOPE_IDENTIFY_RUN, ENVELOPE_MU_K_RUN,
+                       ENVELOPE_DENSE_RUN],
     "contexts-throughput": [THROUGHPUT],
     "envelope-pilots": [PILOTS],
     "baselines": [SUMMARY],
@@ -1077,13 +1110,16 @@ SOURCES = {
     "identify-contexts-dense": [IDENTIFY_DENSE, CONTEXT_ORACLE],
     "library-choice": [LIBRARY_CHOICE],
     "identify-mu-k-run": [MU_K_RUN, CONTEXT_ORACLE],
-    "default-held-out": [DEFAULT_RUN, MU_K_RUN],
-    "default-held-out-17": [DEFAULT_RUN_17, MU_K_RUN_17],
-    "default-held-out-19": [DEFAULT_RUN_19, MU_K_RUN_19],
+    "default-held-out": [DEFAULT_RUN, DENSE_RUN],
+    "default-held-out-17": [DEFAULT_RUN_17, DENSE_RUN_17],
+    "default-held-out-19": [DEFAULT_RUN_19, DENSE_RUN_19],
+    "identify-dense-run": [DENSE_RUN, CONTEXT_ORACLE],
+    "identify-contexts-low-mu": [IDENTIFY_LOW_MU, CONTEXT_ORACLE],
+    "library-choice-low-mu": [LIBRARY_CHOICE_LOW_MU],
     "bounded-residual": [BOUNDED, CONTEXT_ORACLE],
     "default-run": [DEFAULT_RUN, CONTEXT_ORACLE],
     "residual-gain": [RESIDUAL_GAIN, CONTEXT_ORACLE],
-    "half-run": [DEFAULT_RUN, DEFAULT_RUN_17, DEFAULT_RUN_19, *HALF_RUN],
+    "half-run": [DENSE_RUN, DENSE_RUN_17, DENSE_RUN_19, *HALF_RUN],
     "learning-pilots": [PILOTS23, LOOKUP, IDENTIFY],
     "objective-mismatch": [MISMATCH],
     "exploration-noise": [NOISE],

@@ -195,7 +195,8 @@ def table_path_for(env_kwargs) -> Path | None:
 #: also plays a grid shifted off them).
 LIBRARY_CONTEXTS = tuple({"excitation_amplitude": 200.0, "friction_coefficient": mu, "contact_stiffness": k}
                          for k, mus in ((1.0e8, (0.3, 0.4, 0.5, 0.6)), (0.5e8, (0.3, 0.45, 0.6)), (0.5e8, (0.38,)),
-                                        (2.0e8, (0.3, 0.45, 0.6))) for mu in mus)
+                                        (2.0e8, (0.3, 0.45, 0.6)), (1.0e8, (0.25,)), (0.5e8, (0.25,)),
+                                        (2.0e8, (0.25,))) for mu in mus)
 
 
 def table_label(ctx: dict) -> str:

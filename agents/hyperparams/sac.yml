@@ -37,9 +37,10 @@ damper_env/SemiActiveDamper-v0:
 # (level / 120 N/m)^2, so each level counts alike (the evaluation's metric is a ratio per
 # context). The actor (the controller) does not see the context: observe_context = true
 # appends it to the observation for the critic only (the asymmetric critic; agents/asymmetric.py).
-# The action is a residual on the identifying table (feedforward = identify_lookup_dense: the
+# The action is a residual on the identifying table (feedforward = identify_lookup_low_mu: the
 # nominal table for 8 decisions, then the library table nearest the context estimated from their
-# response, its library at k = 0.5e8, 1e8 and 2e8 N/m, damper_env/envs/feedforward.py), bounded by
+# response, its library at mu 0.25-0.6 and k = 0.5e8, 1e8 and 2e8 N/m, damper_env/envs/feedforward.py),
+# bounded by
 # residual_scale = 0.03 (at most 0.36 kN on each load term) times the table's gain
 # (residual_gain = true: the residual's loads scale with the level, as the table's).
 # ResidualMlpPolicy (agents/residual.py) starts at the zero residual, so the untrained policy
@@ -47,10 +48,12 @@ damper_env/SemiActiveDamper-v0:
 # target_entropy -20 and reward_blades = max (the larger blade's tip and stress). Over 10 seeds
 # it meets issue 18's per-context bar on the evaluation grid and at 48 held-out contexts
 # (README, Across the operating envelope), but the credit is the table's: the learned residual
-# is up to 1.8 points above the table alone at the nominal point and the interpolation contexts
+# is 0.1-3.1 points above the table alone at the nominal point and the interpolation contexts
 # (benchmarks/bounded_residual.py). 30k decisions: the same run at 60k (session 36's
 # configuration, docs/results/models_identify_rs03) took 881 s alone, over issue 18's 10 minutes,
-# and its evaluation return did not move from 30k to 60k decisions (each seed within 4 %).
+# and its evaluation return did not move from 30k to 60k decisions (each seed within 4 %). At 15k
+# (the session-38 default's first half, docs/results/models_envelope_identify_dense_15k) it fails
+# issue 18's held-out bar at 3 of 48 contexts (README, Performance: Training).
 # Variants (documented in the README):
 #   the envelope default before the identifying table (asymmetric critic on the bare action, 60k
 #   decisions, 10 seeds in docs/results/models_envelope), its YAML kept as it was:
@@ -68,6 +71,9 @@ damper_env/SemiActiveDamper-v0:
 #   the session-37 default (identify_lookup_mu_k, its library at k = 1e8 and 0.5e8 N/m only; 10
 #   seeds in docs/results/models_envelope_identify_mu_k), its YAML kept as it was:
 #     python train.py --algo sac --conf-file agents/hyperparams/sac_identify_mu_k.yml
+#   the session-38 default (identify_lookup_dense, its library without the mu 0.25 tables; 10 seeds
+#   in docs/results/models_envelope_identify_dense), its YAML kept as it was:
+#     python train.py --algo sac --conf-file agents/hyperparams/sac_identify_dense.yml
 damper_env/SemiActiveDamperCycle-v0:
   env_kwargs:
     resonance_fraction: 0.5
@@ -75,7 +81,7 @@ damper_env/SemiActiveDamperCycle-v0:
     contexts: envelope
     reward_normalization: excitation
     observe_context: true
-    feedforward: identify_lookup_dense
+    feedforward: identify_lookup_low_mu
     reward_blades: max
     residual_scale: 0.03
     residual_gain: true

@@ -62,7 +62,7 @@ LIBRARY_DIR = Path(__file__).with_name("data") / "library"
 #: the named tables that ``feedforward`` accepts (``adaptive_lookup``: the same table, level-adaptive)
 FEEDFORWARD_NAMES = {"lookup": LOOKUP_TABLE_PATH, "adaptive_lookup": LOOKUP_TABLE_PATH, "gain_lookup": LOOKUP_TABLE_PATH,
                      "identify_lookup": LOOKUP_TABLE_PATH, "identify_lookup_mu_k": LOOKUP_TABLE_PATH,
-                     "identify_lookup_dense": LOOKUP_TABLE_PATH}
+                     "identify_lookup_dense": LOOKUP_TABLE_PATH, "identify_lookup_low_mu": LOOKUP_TABLE_PATH}
 #: the identifying tables' libraries besides the nominal table: the file names (in LIBRARY_DIR,
 #: without ``.json``) of each name's tables. A name's library never changes once models are trained
 #: on it; a larger library is a new name. ``identify_lookup``: mu 0.3-0.6 at k = 1e8 N/m.
@@ -72,12 +72,16 @@ FEEDFORWARD_NAMES = {"lookup": LOOKUP_TABLE_PATH, "adaptive_lookup": LOOKUP_TABL
 #: LIBRARY_STIFFER_FACTOR. ``identify_lookup_dense`` adds mu 0.38 at 0.5e8 N/m (between the soft
 #: tables, where a soft contact of mu 0.36 fell back on the nominal table) and mu 0.3, 0.45 and
 #: 0.6 at 2e8 N/m, the envelope's stiffest contact (none before: contacts at 1.5-2e8 N/m played
-#: the 1e8 N/m tables)
+#: the 1e8 N/m tables). ``identify_lookup_low_mu`` adds mu 0.25, the envelope's lowest, at each of
+#: the three stiffnesses (the lowest table before was mu 0.3: held-out contexts of mu 0.26 came
+#: closest to issue 18's bar, and mu 0.2 outside the envelope played a table above the optimum)
 _MU_K1 = ("a200_mu030_k1.0e8", "a200_mu040_k1.0e8", "a200_mu050_k1.0e8", "a200_mu060_k1.0e8")
 _MU_K = _MU_K1 + ("a200_mu030_k5.0e7", "a200_mu045_k5.0e7", "a200_mu060_k5.0e7")
 LIBRARIES = {"identify_lookup": _MU_K1, "identify_lookup_mu_k": _MU_K,
              "identify_lookup_dense": _MU_K + ("a200_mu038_k5.0e7", "a200_mu030_k2.0e8", "a200_mu045_k2.0e8",
                                                "a200_mu060_k2.0e8")}
+LIBRARIES["identify_lookup_low_mu"] = LIBRARIES["identify_lookup_dense"] + (
+    "a200_mu025_k1.0e8", "a200_mu025_k5.0e7", "a200_mu025_k2.0e8")
 #: ``feedforward="gain_lookup"``: the agent's action is one number a in [-1, 1], the table's gain
 #: g = GAIN_ACTION_MIN ** ((1 - a) / 2), log-uniform over [GAIN_ACTION_MIN, 1]
 GAIN_ACTION_MIN = 0.1
@@ -293,7 +297,8 @@ LIBRARY_DENSE_MU_SCALE = 0.07
 #: each library's choice rule: (down_factor, stiffer_factor, mu_scale) of ``ContextIdentifyingTable``
 LIBRARY_RULES = {"identify_lookup": (None, None, None),
                  "identify_lookup_mu_k": (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR, None),
-                 "identify_lookup_dense": (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR, LIBRARY_DENSE_MU_SCALE)}
+                 "identify_lookup_dense": (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR, LIBRARY_DENSE_MU_SCALE),
+                 "identify_lookup_low_mu": (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR, LIBRARY_DENSE_MU_SCALE)}
 
 
 @dataclass(frozen=True, eq=False)

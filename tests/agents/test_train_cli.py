@@ -179,20 +179,36 @@ def test_conf_file_gives_the_session_36_default_as_its_models_recorded_it():
 
 
 def test_the_committed_default_models_are_the_default_yaml():
-    # the README's default figures come from docs/results/models_envelope_identify_dense: every
+    # the README's default figures come from docs/results/models_envelope_identify_low_mu: every
     # seed recorded the hyperparameters that `python train.py --algo sac` loads today
     now = training.load_hyperparams("sac", {})
-    cfgs = sorted((ROOT / "docs/results/models_envelope_identify_dense").glob("sac_seed*/config.yml"))
+    cfgs = sorted((ROOT / "docs/results/models_envelope_identify_low_mu").glob("sac_seed*/config.yml"))
     assert len(cfgs) == 10
     for cfg in cfgs:
         assert yaml.safe_load(cfg.read_text())["hyperparams"] == now, cfg
 
 
+def test_conf_file_gives_the_session_38_default_as_its_models_recorded_it():
+    # agents/hyperparams/sac_identify_dense.yml is the per-cycle entry of sac.yml before the library
+    # gained its mu 0.25 tables: every seed of docs/results/models_envelope_identify_dense recorded
+    # it, and today's default differs from it in the library only
+    conf = training.load_hyperparams("sac", {}, conf_file=ROOT / "agents/hyperparams/sac_identify_dense.yml")
+    cfgs = sorted((ROOT / "docs/results/models_envelope_identify_dense").glob("sac_seed*/config.yml"))
+    assert len(cfgs) == 10
+    for cfg in cfgs:
+        assert yaml.safe_load(cfg.read_text())["hyperparams"] == conf, cfg
+    now = training.load_hyperparams("sac", {})
+    assert (conf["env_kwargs"]["feedforward"], now["env_kwargs"]["feedforward"]) == (
+        "identify_lookup_dense", "identify_lookup_low_mu")
+    assert {**now, "env_kwargs": {**now["env_kwargs"], "feedforward": None}} == {
+        **conf, "env_kwargs": {**conf["env_kwargs"], "feedforward": None}}
+
+
 def test_the_15k_attempt_is_the_default_stopped_at_half_its_run():
     # issue 20's attempt (README, Performance: Training): docs/results/models_envelope_identify_dense_15k
-    # recorded today's default hyperparameters but n_timesteps, and with a constant learning rate
-    # each seed's evaluations are its 30k run's at every shared timestep, bit for bit
-    now = training.load_hyperparams("sac", {})
+    # recorded the session-38 default's hyperparameters but n_timesteps, and with a constant learning
+    # rate each seed's evaluations are its 30k run's at every shared timestep, bit for bit
+    now = training.load_hyperparams("sac", {}, conf_file=ROOT / "agents/hyperparams/sac_identify_dense.yml")
     assert isinstance(now["learning_rate"], float)
     half, full = ROOT / "docs/results/models_envelope_identify_dense_15k", ROOT / "docs/results/models_envelope_identify_dense"
     cfgs = sorted(half.glob("sac_seed*/config.yml"))

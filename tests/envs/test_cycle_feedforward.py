@@ -98,8 +98,8 @@ def test_checker_is_clean_with_feedforward():
 
 
 @pytest.mark.parametrize("value, match", [
-    ("table", r"feedforward='table' must be None, one of \['lookup', 'adaptive_lookup', 'gain_lookup', 'identify_lookup', 'identify_lookup_mu_k', 'identify_lookup_dense'\]"),
-    ([1, 2], r"must be None, one of \['lookup', 'adaptive_lookup', 'gain_lookup', 'identify_lookup', 'identify_lookup_mu_k', 'identify_lookup_dense'\] or a non-empty dict"),
+    ("table", r"feedforward='table' must be None, one of \['lookup', 'adaptive_lookup', 'gain_lookup', 'identify_lookup', 'identify_lookup_mu_k', 'identify_lookup_dense', 'identify_lookup_low_mu'\]"),
+    ([1, 2], r"must be None, one of \['lookup', 'adaptive_lookup', 'gain_lookup', 'identify_lookup', 'identify_lookup_mu_k', 'identify_lookup_dense', 'identify_lookup_low_mu'\] or a non-empty dict"),
     ({}, r"non-empty dict"),
     ({-23.0: {"mean": 1e4}}, r"frequency -23.0 must be a positive finite number of Hz"),
     ({"x": {"mean": 1e4}}, r"frequency 'x' must be a positive finite number"),

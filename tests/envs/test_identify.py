@@ -132,13 +132,23 @@ def test_the_libraries_hold_the_tables_they_name():
     for name, stems in LIBRARIES.items():
         lib = load_library(name)
         assert [table_label(c) for c, _ in lib] == list(stems)
-    for small, large in (("identify_lookup", "identify_lookup_mu_k"), ("identify_lookup_mu_k", "identify_lookup_dense")):
+    for small, large in (("identify_lookup", "identify_lookup_mu_k"), ("identify_lookup_mu_k", "identify_lookup_dense"),
+                         ("identify_lookup_dense", "identify_lookup_low_mu")):
         assert LIBRARIES[large][: len(LIBRARIES[small])] == LIBRARIES[small]
     dense = gym.make(CYCLE_ENV_ID, feedforward="identify_lookup_dense").unwrapped.batch.feedforward
     for mu in (0.28, 0.45, 0.58):  # a stiff contact picks a stiff table of the denser library
         j, g = dense.choose((100.0, mu, 1.9e8))
         assert dense.library_contexts[j]["contact_stiffness"] == 2e8
         assert abs(dense.library_contexts[j]["friction_coefficient"] - mu) < 0.05 and g == pytest.approx(0.5)
+    # a contact of mu 0.25-0.27 picks a mu 0.25 table of identify_lookup_low_mu at its stiffness, and
+    # away from low mu the low-mu library chooses as the denser one does (its rule, a superset)
+    low = gym.make(CYCLE_ENV_ID, feedforward="identify_lookup_low_mu").unwrapped.batch.feedforward
+    for mu, k in ((0.25, 1e8), (0.26, 0.55e8), (0.27, 1.9e8), (0.22, 1.1e8)):
+        j, g = low.choose((100.0, mu, k))
+        assert low.library_contexts[j]["friction_coefficient"] == 0.25 and g == pytest.approx(0.5)
+        assert low.library_contexts[j]["contact_stiffness"] == min((0.5e8, 1e8, 2e8), key=lambda t: abs(np.log(t / k)))
+    for est in ((100.0, 0.45, 1.9e8), (60.0, 0.33, 1e8), (150.0, 0.55, 0.6e8), (121.0, 0.31, 1e8)):
+        assert low.choose(est) == dense.choose(est)
     ff = gym.make(CYCLE_ENV_ID, feedforward="identify_lookup_mu_k").unwrapped.batch.feedforward
     for mu in (0.28, 0.45, 0.58):
         j, g = ff.choose((100.0, mu, 0.55e8))
@@ -160,7 +170,7 @@ def test_the_libraries_hold_the_tables_they_name():
     assert nominal.library_contexts[j]["excitation_amplitude"] == 200.0 and g == pytest.approx(a_hair[0] / 200.0)
 
 
-@pytest.mark.parametrize("name", ["identify_lookup_dense"])
+@pytest.mark.parametrize("name", ["identify_lookup_dense", "identify_lookup_low_mu"])
 def test_a_table_played_alone_is_the_library_where_it_is_chosen(name):
     """``benchmarks/library_choice.py`` scores choice rules offline, from each table played alone (a
     one-table library). That rests on two facts, checked here at a context off every grid: the
