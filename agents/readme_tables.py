@@ -125,6 +125,10 @@ RESIDUAL_GAIN = "benchmarks/results_residual_gain.json"
 HALF_RUN = ("benchmarks/results_default_15k_run.json", "benchmarks/results_default_15k_run_seed17.json",
             "benchmarks/results_default_15k_run_seed19.json")
 ENVELOPE_HALF_RUN = "docs/results/envelope_15k_run/summary.json"
+#: the same attempt on today's default (the low-mu library), against its 30k run
+HALF_RUN_LOW_MU = ("benchmarks/results_default_15k_low_mu_run.json",
+                   "benchmarks/results_default_15k_low_mu_run_seed17.json",
+                   "benchmarks/results_default_15k_low_mu_run_seed19.json")
 #: the default of session 36 (identify_lookup, the residual not scaled), its models model by model
 IDENTIFY_RUN = "benchmarks/results_identify_run.json"
 SCREEN = "benchmarks/results_evaluate_screen.json"
@@ -691,11 +695,12 @@ def default_run() -> str:
     return bounded_residual(DEFAULT_RUN, "SAC default")
 
 
-def half_run() -> str:
-    """Issue 20's attempt: the default's first 15k decisions against its 30k, seed by seed (the same
+def half_run(full_paths: tuple = (DENSE_RUN, DENSE_RUN_17, DENSE_RUN_19), half_paths: tuple = HALF_RUN,
+             label: str = "session-38 default") -> str:
+    """Issue 20's attempt: a default's first 15k decisions against its 30k, seed by seed (the same
     seeds: each 15k run is its 30k run's first half, bit for bit), per context and held-out set."""
-    full = [load(p) for p in (DENSE_RUN, DENSE_RUN_17, DENSE_RUN_19)]
-    half = [load(p) for p in HALF_RUN]
+    full = [load(p) for p in full_paths]
+    half = [load(p) for p in half_paths]
     rows = []
 
     def row(label, a, b):
@@ -708,7 +713,7 @@ def half_run() -> str:
 
     for a, b in zip(half[0]["contexts"], full[0]["contexts"]):
         if a["context"] != b["context"]:
-            raise ValueError(f"{HALF_RUN[0]} and {DENSE_RUN} hold other contexts")
+            raise ValueError(f"{half_paths[0]} and {full_paths[0]} hold other contexts")
         if a["split"] == "extrapolation":
             continue
         c = a["context"]
@@ -731,10 +736,14 @@ def half_run() -> str:
                      num(ma["mean_iqm_pct"] - mb["mean_iqm_pct"], 1, True), pct(mb["worst_seed_pct"]),
                      bold(pct(ma["worst_seed_pct"]), ma["worst_seed_pct"] >= 0.0), "",
                      f"every seed below the optimum at {ma['contexts_every_seed_beats']} of {ma['n']}"])
-    return table(["context", "session-38 default, 30k decisions: IQM vs the passive optimum",
+    return table(["context", f"{label}, 30k decisions: IQM vs the passive optimum",
                   "its first 15k decisions: IQM "
                   "(bold: above −15 % or a seed above the optimum)", "change (points)", "worst seed, 30k",
                   "worst seed, 15k", "largest change of one seed (points)", "seeds more than 2 points worse"], rows)
+
+
+def half_run_low_mu() -> str:
+    return half_run((DEFAULT_RUN, DEFAULT_RUN_17, DEFAULT_RUN_19), HALF_RUN_LOW_MU, "today's default")
 
 
 def residual_gain() -> str:
@@ -1072,6 +1081,7 @@ TABLES = {
     "default-run": default_run,
     "residual-gain": residual_gain,
     "half-run": half_run,
+    "half-run-low-mu": half_run_low_mu,
     "learning-pilots": learning_pilots,
     "objective-mismatch": objective_mismatch,
     "exploration-noise": exploration_noise,
@@ -1120,6 +1130,7 @@ SOURCES = {
     "default-run": [DEFAULT_RUN, CONTEXT_ORACLE],
     "residual-gain": [RESIDUAL_GAIN, CONTEXT_ORACLE],
     "half-run": [DENSE_RUN, DENSE_RUN_17, DENSE_RUN_19, *HALF_RUN],
+    "half-run-low-mu": [DEFAULT_RUN, DEFAULT_RUN_17, DEFAULT_RUN_19, *HALF_RUN_LOW_MU],
     "learning-pilots": [PILOTS23, LOOKUP, IDENTIFY],
     "objective-mismatch": [MISMATCH],
     "exploration-noise": [NOISE],

@@ -223,6 +223,24 @@ def test_the_15k_attempt_is_the_default_stopped_at_half_its_run():
         assert np.array_equal(a["results"][ia], b["results"][ib]), cfg
 
 
+def test_the_15k_attempt_on_todays_default_is_its_first_half():
+    # the same attempt on today's default (python train.py --algo sac --total-timesteps 15000):
+    # docs/results/models_envelope_identify_low_mu_15k recorded today's hyperparameters and a budget of
+    # 15k, and each seed's evaluations are the committed 30k run's at every shared timestep
+    now = training.load_hyperparams("sac", {})
+    half, full = ROOT / "docs/results/models_envelope_identify_low_mu_15k", ROOT / "docs/results/models_envelope_identify_low_mu"
+    cfgs = sorted(half.glob("sac_seed*/config.yml"))
+    assert len(cfgs) == 10
+    for cfg in cfgs:
+        rec = yaml.safe_load(cfg.read_text())
+        assert rec["hyperparams"] == now and rec["total_timesteps"] == 15000, cfg
+        a, b = (np.load(d / cfg.parent.name / "evaluations.npz") for d in (half, full))
+        shared = np.intersect1d(a["timesteps"], b["timesteps"])
+        assert len(shared) == 10 and shared[-1] == 15000
+        ia, ib = (np.searchsorted(x["timesteps"], shared) for x in (a, b))
+        assert np.array_equal(a["results"][ia], b["results"][ib]), cfg
+
+
 def test_conf_file_gives_the_session_37_default_as_its_models_recorded_it():
     # agents/hyperparams/sac_identify_mu_k.yml is the per-cycle entry of sac.yml before the library
     # gained its stiff tables (identify_lookup_dense): the hyperparameters its models recorded
