@@ -53,7 +53,8 @@ damper_env/SemiActiveDamper-v0:
 # configuration, docs/results/models_identify_rs03) took 881 s alone, over issue 18's 10 minutes,
 # and its evaluation return did not move from 30k to 60k decisions (each seed within 4 %). At 15k
 # (the session-38 default's first half, docs/results/models_envelope_identify_dense_15k) it fails
-# issue 18's held-out bar at 3 of 48 contexts (README, Performance: Training).
+# issue 18's held-out bar at 3 of 48 contexts; this configuration's first half passes them, but its
+# seeds move by up to 4 points from the 30k run's (README, Performance: Training).
 # Variants (documented in the README):
 #   the envelope default before the identifying table (asymmetric critic on the bare action, 60k
 #   decisions, 10 seeds in docs/results/models_envelope), its YAML kept as it was:
