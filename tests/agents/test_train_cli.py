@@ -204,41 +204,40 @@ def test_conf_file_gives_the_session_38_default_as_its_models_recorded_it():
         **conf, "env_kwargs": {**conf["env_kwargs"], "feedforward": None}}
 
 
-def test_the_15k_attempt_is_the_default_stopped_at_half_its_run():
-    # issue 20's attempt (README, Performance: Training): docs/results/models_envelope_identify_dense_15k
-    # recorded the session-38 default's hyperparameters but n_timesteps, and with a constant learning
-    # rate each seed's evaluations are its 30k run's at every shared timestep, bit for bit
-    now = training.load_hyperparams("sac", {}, conf_file=ROOT / "agents/hyperparams/sac_identify_dense.yml")
-    assert isinstance(now["learning_rate"], float)
-    half, full = ROOT / "docs/results/models_envelope_identify_dense_15k", ROOT / "docs/results/models_envelope_identify_dense"
+def _first_half_configs(half: str, full: str) -> list:
+    """The 10 seeds' config.yml of the 15k models in ``half``, after checking that each seed's
+    evaluations are those of its 30k run in ``full`` at every shared timestep, bit for bit (with a
+    constant learning rate a run is the same up to any decision)."""
+    half, full = ROOT / half, ROOT / full
     cfgs = sorted(half.glob("sac_seed*/config.yml"))
     assert len(cfgs) == 10
     for cfg in cfgs:
-        rec = yaml.safe_load(cfg.read_text())["hyperparams"]
-        assert rec["n_timesteps"] == 15000 and {**rec, "n_timesteps": now["n_timesteps"]} == now, cfg
         a, b = (np.load(d / cfg.parent.name / "evaluations.npz") for d in (half, full))
         shared = np.intersect1d(a["timesteps"], b["timesteps"])
         assert len(shared) == 10 and shared[-1] == 15000
         ia, ib = (np.searchsorted(x["timesteps"], shared) for x in (a, b))
         assert np.array_equal(a["results"][ia], b["results"][ib]), cfg
+    return [yaml.safe_load(cfg.read_text()) for cfg in cfgs]
+
+
+def test_the_15k_attempt_is_the_default_stopped_at_half_its_run():
+    # issue 20's attempt (README, Performance: Training): docs/results/models_envelope_identify_dense_15k
+    # recorded the session-38 default's hyperparameters but n_timesteps
+    now = training.load_hyperparams("sac", {}, conf_file=ROOT / "agents/hyperparams/sac_identify_dense.yml")
+    assert isinstance(now["learning_rate"], float)
+    for rec in _first_half_configs("docs/results/models_envelope_identify_dense_15k",
+                                   "docs/results/models_envelope_identify_dense"):
+        hp = rec["hyperparams"]
+        assert hp["n_timesteps"] == 15000 and {**hp, "n_timesteps": now["n_timesteps"]} == now
 
 
 def test_the_15k_attempt_on_todays_default_is_its_first_half():
     # the same attempt on today's default (python train.py --algo sac --total-timesteps 15000):
-    # docs/results/models_envelope_identify_low_mu_15k recorded today's hyperparameters and a budget of
-    # 15k, and each seed's evaluations are the committed 30k run's at every shared timestep
+    # docs/results/models_envelope_identify_low_mu_15k recorded today's hyperparameters and a budget of 15k
     now = training.load_hyperparams("sac", {})
-    half, full = ROOT / "docs/results/models_envelope_identify_low_mu_15k", ROOT / "docs/results/models_envelope_identify_low_mu"
-    cfgs = sorted(half.glob("sac_seed*/config.yml"))
-    assert len(cfgs) == 10
-    for cfg in cfgs:
-        rec = yaml.safe_load(cfg.read_text())
-        assert rec["hyperparams"] == now and rec["total_timesteps"] == 15000, cfg
-        a, b = (np.load(d / cfg.parent.name / "evaluations.npz") for d in (half, full))
-        shared = np.intersect1d(a["timesteps"], b["timesteps"])
-        assert len(shared) == 10 and shared[-1] == 15000
-        ia, ib = (np.searchsorted(x["timesteps"], shared) for x in (a, b))
-        assert np.array_equal(a["results"][ia], b["results"][ib]), cfg
+    for rec in _first_half_configs("docs/results/models_envelope_identify_low_mu_15k",
+                                   "docs/results/models_envelope_identify_low_mu"):
+        assert rec["hyperparams"] == now and rec["total_timesteps"] == 15000
 
 
 def test_conf_file_gives_the_session_37_default_as_its_models_recorded_it():
