@@ -121,10 +121,9 @@ DENSE_RUN_17 = "benchmarks/results_identify_dense_run_seed17.json"
 DENSE_RUN_19 = "benchmarks/results_identify_dense_run_seed19.json"
 RESIDUAL_GAIN = "benchmarks/results_residual_gain.json"
 #: issue 20's attempt: the default stopped at 15k decisions (its first half), model by model, on
-#: the grid and at the three held-out sets; and its evaluate.py --contexts envelope
+#: the grid and at the three held-out sets
 HALF_RUN = ("benchmarks/results_default_15k_run.json", "benchmarks/results_default_15k_run_seed17.json",
             "benchmarks/results_default_15k_run_seed19.json")
-ENVELOPE_HALF_RUN = "docs/results/envelope_15k_run/summary.json"
 #: the same attempt on today's default (the low-mu library), against its 30k run
 HALF_RUN_LOW_MU = ("benchmarks/results_default_15k_low_mu_run.json",
                    "benchmarks/results_default_15k_low_mu_run_seed17.json",
@@ -703,11 +702,11 @@ def half_run(full_paths: tuple = (DENSE_RUN, DENSE_RUN_17, DENSE_RUN_19), half_p
     half = [load(p) for p in half_paths]
     rows = []
 
-    def row(label, a, b):
+    def row(name, a, b):
         va, vb = a["vs_passive_optimum_pct"], b["vs_passive_optimum_pct"]
         d = np.asarray(a["per_seed_pct"]) - np.asarray(b["per_seed_pct"])
         fails = va["iqm"] > -15.0 or not a["every_seed_beats_the_passive_optimum"]
-        return [label, pct(vb["iqm"]), bold(pct(va["iqm"]), fails), num(va["iqm"] - vb["iqm"], 1, True),
+        return [name, pct(vb["iqm"]), bold(pct(va["iqm"]), fails), num(va["iqm"] - vb["iqm"], 1, True),
                 pct(vb["worst"]), bold(pct(va["worst"]), va["worst"] >= 0.0), num(float(d.max()), 1, True),
                 str(int((d > 2.0).sum()))]
 

@@ -8,9 +8,12 @@
     python train.py --algo sac --conf-file agents/hyperparams/sac_identify_mu_k.yml --seeds 0-9   # session 37's
     python benchmarks/bounded_residual.py --models docs/results/models_envelope_identify_mu_k \\
         --out benchmarks/results_identify_mu_k_run.json [--held-out-from benchmarks/results_identify_contexts_mu_k_seed17.json]
-    python train.py --algo sac --seeds 0-9                            # today's default run (30k decisions)
+    python train.py --algo sac --conf-file agents/hyperparams/sac_identify_dense.yml --seeds 0-9   # session 38's
     python benchmarks/bounded_residual.py --models docs/results/models_envelope_identify_dense \\
-        --out benchmarks/results_default_run.json [--held-out-from benchmarks/results_identify_contexts_dense_seed17.json]
+        --out benchmarks/results_identify_dense_run.json [--held-out-from benchmarks/results_identify_contexts_dense_seed17.json]
+    python train.py --algo sac --seeds 0-9                            # today's default run (30k decisions)
+    python benchmarks/bounded_residual.py --models docs/results/models_envelope_identify_low_mu \\
+        --out benchmarks/results_default_run.json [--held-out-from benchmarks/results_identify_contexts_low_mu_seed17.json]
 
 The first two runs are the configuration of ``agents/hyperparams/sac_identify.yml``, the default of session 36 (across the envelope,
 the asymmetric critic; the committed 60k models were trained before it was the default, with the
@@ -21,9 +24,9 @@ gradient steps), target entropy -20 and the larger-blade reward. Its untrained n
 the table exactly (the zero residual), so the table alone
 (``benchmarks/results_identify_contexts.json``) is the untrained policy's row. The default
 of session 37 is the same on ``feedforward="identify_lookup_mu_k"`` (the larger library) with
-``residual_gain``, its table alone ``benchmarks/results_identify_contexts_mu_k.json``; today's
-default is that on ``feedforward="identify_lookup_dense"``, its table alone
-``benchmarks/results_identify_contexts_dense.json``.
+``residual_gain``, its table alone ``benchmarks/results_identify_contexts_mu_k.json``; session
+38's is that on ``feedforward="identify_lookup_dense"`` (``..._dense.json``), and today's that on
+``feedforward="identify_lookup_low_mu"`` (``..._low_mu.json``).
 
 Each final model (``sac_seed*/model.zip``) is played, with its run's env_kwargs, at every context
 of ``CONTEXT_GRID`` on the envelope grid and at the nominal point on ``evaluate.py``'s 48-frequency

@@ -2,7 +2,7 @@
 
     python benchmarks/identify_contexts.py [--feedforward identify_lookup] [--out ...] [--workers 2]
 
-``feedforward="identify_lookup"`` (or ``--feedforward identify_lookup_mu_k`` or ``identify_lookup_dense``, its larger libraries) of the per-cycle env with the zero residual
+``feedforward="identify_lookup"`` (or ``--feedforward identify_lookup_mu_k``, ``identify_lookup_dense`` or ``identify_lookup_low_mu``, its larger libraries) of the per-cycle env with the zero residual
 (``damper_env.envs.feedforward.ContextIdentifyingTable``): the nominal table for the first
 ``ID_CYCLES`` decisions, then the library's table nearest to the context that the estimator
 (``python -m agents.context_estimator``) infers from those cycles, scaled to the estimated level.

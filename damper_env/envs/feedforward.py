@@ -77,11 +77,10 @@ FEEDFORWARD_NAMES = {"lookup": LOOKUP_TABLE_PATH, "adaptive_lookup": LOOKUP_TABL
 #: closest to issue 18's bar, and mu 0.2 outside the envelope played a table above the optimum)
 _MU_K1 = ("a200_mu030_k1.0e8", "a200_mu040_k1.0e8", "a200_mu050_k1.0e8", "a200_mu060_k1.0e8")
 _MU_K = _MU_K1 + ("a200_mu030_k5.0e7", "a200_mu045_k5.0e7", "a200_mu060_k5.0e7")
+_DENSE = _MU_K + ("a200_mu038_k5.0e7", "a200_mu030_k2.0e8", "a200_mu045_k2.0e8", "a200_mu060_k2.0e8")
 LIBRARIES = {"identify_lookup": _MU_K1, "identify_lookup_mu_k": _MU_K,
-             "identify_lookup_dense": _MU_K + ("a200_mu038_k5.0e7", "a200_mu030_k2.0e8", "a200_mu045_k2.0e8",
-                                               "a200_mu060_k2.0e8")}
-LIBRARIES["identify_lookup_low_mu"] = LIBRARIES["identify_lookup_dense"] + (
-    "a200_mu025_k1.0e8", "a200_mu025_k5.0e7", "a200_mu025_k2.0e8")
+             "identify_lookup_dense": _DENSE,
+             "identify_lookup_low_mu": _DENSE + ("a200_mu025_k1.0e8", "a200_mu025_k5.0e7", "a200_mu025_k2.0e8")}
 #: ``feedforward="gain_lookup"``: the agent's action is one number a in [-1, 1], the table's gain
 #: g = GAIN_ACTION_MIN ** ((1 - a) / 2), log-uniform over [GAIN_ACTION_MIN, 1]
 GAIN_ACTION_MIN = 0.1
@@ -295,10 +294,11 @@ LIBRARY_STIFFER_FACTOR = 1.5
 #: Sobol seed 15), with LIBRARY_DOWN_FACTOR and LIBRARY_STIFFER_FACTOR kept
 LIBRARY_DENSE_MU_SCALE = 0.07
 #: each library's choice rule: (down_factor, stiffer_factor, mu_scale) of ``ContextIdentifyingTable``
+#: (``identify_lookup_low_mu`` keeps the denser library's)
+_DENSE_RULE = (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR, LIBRARY_DENSE_MU_SCALE)
 LIBRARY_RULES = {"identify_lookup": (None, None, None),
                  "identify_lookup_mu_k": (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR, None),
-                 "identify_lookup_dense": (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR, LIBRARY_DENSE_MU_SCALE),
-                 "identify_lookup_low_mu": (LIBRARY_DOWN_FACTOR, LIBRARY_STIFFER_FACTOR, LIBRARY_DENSE_MU_SCALE)}
+                 "identify_lookup_dense": _DENSE_RULE, "identify_lookup_low_mu": _DENSE_RULE}
 
 
 @dataclass(frozen=True, eq=False)
